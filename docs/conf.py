@@ -10,6 +10,7 @@ from __future__ import annotations
 import datetime
 import os
 import warnings
+from pathlib import Path
 
 import railvib
 
@@ -96,10 +97,43 @@ def _insert_folder_toctree(app, docname, source):
 
 
 # --- the figure gallery --------------------------------------------------------------------
-# The figures railvib reproduces are read from railvib.figures at build time, so the gallery
-# never claims a figure that is not there (nor misses one that is).
+# The figures railvib reproduces and the paper's statements about them (each a
+# railvib.figures.Statement: verdict, our numbers, the tests that check it) are read from
+# railvib.figures at build time, so the gallery never claims a figure that is not there (nor
+# misses one that is). The images are the committed PNGs of docs/_static/gallery/, rendered by
+# docs/scripts/render_gallery.py, whose stamp.json says at which resolution each was computed:
+# the build itself never computes a figure.
 
 FIGURES_MARKER = ".. reproduced-figures::"
+GALLERY_DIR = Path(__file__).resolve().parent / "_static" / "gallery"
+GALLERY_URI = "/_static/gallery"
+
+#: The input of each figure, named in its caption (the paper's measured Steventon unevenness
+#: is not available: figures driven by unevenness use the nominal substitute).
+GALLERY_INPUTS = {
+    7: "No unevenness: unit harmonic loads on both rails.",
+    9: "No unevenness: point receptances of track and wheel.",
+    10: "Input: the nominal unevenness substitute for the paper's unavailable Steventon data "
+        "(``[unevenness] model = \"nominal\"``, partially correlated).",
+    11: "Input: the nominal unevenness substitute for the paper's unavailable Steventon data "
+        "(``[unevenness] model = \"nominal\"``, partially correlated).",
+    12: "Input: the fully correlated nominal unevenness substitute for the paper's unavailable "
+        "Steventon data.",
+    13: "Input: the fully correlated nominal unevenness substitute for the paper's unavailable "
+        "Steventon data.",
+    14: "Input: the fully correlated nominal unevenness substitute for the paper's unavailable "
+        "Steventon data, in both models.",
+    15: "Input: the fully correlated nominal unevenness substitute for the paper's unavailable "
+        "Steventon data, in both models.",
+    16: "Input: the nominal unevenness substitute for the paper's unavailable Steventon data, "
+        "uncorrelated or partially correlated (its coherence) on the two rails, against the "
+        "fully correlated nominal model.",
+    17: "Input: the nominal unevenness substitute for the paper's unavailable Steventon data, "
+        "uncorrelated or partially correlated (its coherence) on the two rails, against the "
+        "fully correlated nominal model.",
+}
+RESOLUTION_WORDS = {"ci": "the reduced resolution of the regression tests",
+                    "full": "the full resolution of ``railvib figures``"}
 
 
 def _rst_escape(text: str) -> str:
@@ -108,24 +142,82 @@ def _rst_escape(text: str) -> str:
     return text
 
 
-def reproduced_figures_rst() -> str:
-    """reST listing each reproduced figure with the paper's statements about it."""
+def _gallery_stamp(gallery: Path) -> dict:
+    import json
+
+    path = gallery / "stamp.json"
+    return json.loads(path.read_text()).get("figures", {}) if path.is_file() else {}
+
+
+def _figure_image_rst(number: int, figure, entry: dict | None, gallery: Path) -> list[str]:
+    png = f"figure_{number:02d}.png"
+    caption_input = GALLERY_INPUTS.get(number, "")
+    if not entry or not (gallery / entry.get("png", png)).is_file():
+        return [f"*The image is not rendered yet* (``python docs/scripts/render_gallery.py "
+                f"--only {number}``). {caption_input}", ""]
+    resolution = entry.get("resolution", "unknown")
+    commit = str(entry.get("git_commit", "unknown"))[:10]
+    dirty = " with uncommitted changes" if entry.get("git_dirty") else ""
+    extrapolation = entry.get("extrapolation")
+    lines = [f".. figure:: {GALLERY_URI}/{entry.get('png', png)}",
+             "   :width: 100%",
+             f"   :alt: Figure {number} of the paper as computed by railvib",
+             "",
+             f"   Figure {number} as railvib computes it, data resolution ``{resolution}`` "
+             f"({RESOLUTION_WORDS.get(resolution, resolution)}); railvib "
+             f"{entry.get('railvib_version', '?')}, commit ``{commit}``{dirty}. "
+             f"{caption_input}"]
+    if extrapolation:
+        lines[-1] += f" The {_rst_escape(str(extrapolation))}."
+    return lines + [""]
+
+
+def _statement_rows(figure) -> list[str]:
+    rows = [".. list-table::", "   :header-rows: 1", "   :widths: 42 10 48", "",
+            "   * - the paper says", "     - railvib", "     - our numbers (and the tests)"]
+    for statement in figure.statements:
+        tests = ", ".join(f"``{node.rsplit('::', 1)[-1]}``" for node in statement.tests)
+        files = sorted({node.split("::", 1)[0] for node in statement.tests})
+        where = (f" Tested by {tests} in {', '.join(f'``{f}``' for f in files)}."
+                 if statement.tests else " No test checks this statement yet.")
+        rows += [f"   * - \"{_rst_escape(statement.text)}\"",
+                 f"     - **{statement.verdict}**",
+                 f"     - {_rst_escape(statement.note)}{where}"]
+    return rows + [""]
+
+
+def _verdict_counts(statements) -> str:
+    counts = {}
+    for statement in statements:
+        counts[statement.verdict] = counts.get(statement.verdict, 0) + 1
+    plural = {"agrees": "agree", "differs": "differ"}
+    return ", ".join(f"{n} {v if n == 1 else plural.get(v, v)}"
+                     for v, n in sorted(counts.items()))
+
+
+def reproduced_figures_rst(gallery: Path | None = None) -> str:
+    """reST of every reproduced figure: its image (with the resolution and input in the
+    caption) and a table of the paper's statements with railvib's verdict and numbers."""
     try:
         from railvib.figures import FIGURES
     except ImportError:
         FIGURES = {}
     if not FIGURES:
         return "No figure is reproduced yet.\n"
+    gallery = GALLERY_DIR if gallery is None else Path(gallery)
+    stamp = _gallery_stamp(gallery)
     parts = []
     for number in sorted(FIGURES):
         figure = FIGURES[number]
         title = f"Figure {number}: {_rst_escape(figure.title)}"
-        parts.append(f"{title}\n{'~' * len(title)}\n\n"
-                     f"Regenerate it with ``railvib figures --only {number}`` (PNG and data).\n")
+        parts += [title, "~" * len(title), ""]
+        parts += _figure_image_rst(number, figure, stamp.get(str(number)), gallery)
+        parts += [f"Regenerate it with ``railvib figures --only {number}`` (PNG and data, full "
+                  "resolution by default).", ""]
         if figure.statements:
-            parts.append("The paper's statements about it, each the subject of a test (where railvib differs, the test says so):\n")
-            parts += [f"* \"{_rst_escape(statement)}\"" for statement in figure.statements]
-            parts.append("")
+            parts += [f"The paper's statements about it ({_verdict_counts(figure.statements)}):",
+                      ""]
+            parts += _statement_rows(figure)
     return "\n".join(parts) + "\n"
 
 

@@ -8,7 +8,7 @@ what ``railvib figures`` draws) and how to plot it. The scripts in ``paper_figur
 
 from __future__ import annotations
 
-from .base import FIGURES, FigureData, PaperFigure, generate, register
+from .base import FIGURES, VERDICTS, FigureData, PaperFigure, Statement, generate, register
 
 # Importing the figure modules registers them in FIGURES (in the paper's order).
 from . import fig07  # noqa: E402,F401
@@ -21,4 +21,4 @@ from . import fig14  # noqa: E402,F401  (Figures 14 and 15)
 from . import fig16  # noqa: E402,F401
 from . import fig17  # noqa: E402,F401
 
-__all__ = ["FIGURES", "FigureData", "PaperFigure", "generate", "register"]
+__all__ = ["FIGURES", "VERDICTS", "FigureData", "PaperFigure", "Statement", "generate", "register"]

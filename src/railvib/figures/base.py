@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import os
@@ -13,10 +14,16 @@ from typing import Callable, Mapping
 import numpy as np
 
 from .._version import __version__
+from ..validation import check_positive
 
 logger = logging.getLogger(__name__)
 
 RESOLUTIONS = ("ci", "full")
+
+#: Resolution [dots per inch] of the PNGs :func:`close` writes (``railvib figures``); the docs
+#: gallery renders smaller ones through :func:`png_dpi`.
+DEFAULT_DPI = 120
+_png_dpi = DEFAULT_DPI
 
 
 @dataclass(frozen=True)
@@ -69,15 +76,68 @@ def _atomic(path: Path, write: Callable[[Path], None]) -> None:
             os.unlink(tmp)
 
 
+#: What a :class:`Statement` record says of railvib's result: the tests hold ("agrees"), at
+#: least one of them is a strict expected failure stating our numbers ("differs"), or no
+#: test checks the statement yet ("untested").
+VERDICTS = ("agrees", "differs", "untested")
+
+
+@dataclass(frozen=True)
+class Statement:
+    """One statement of the paper about a figure, and what railvib's result says of it.
+
+    The gallery of the docs shows these records; ``tests/unit/test_gallery.py`` checks them
+    against the tests they name (a statement with a strict ``xfail`` test is "differs").
+
+    Attributes
+    ----------
+    text : str
+        The paper's sentence(s), quoted (omissions as ``[...]``).
+    verdict : str
+        One of :data:`VERDICTS`.
+    note : str
+        Our numbers: what the tests found or measure, taken from the tests (their docstrings
+        and ``xfail`` reasons), never typed in from elsewhere.
+    tests : tuple of str
+        The tests that check the statement, as ``path::function`` from the repository root;
+        each quotes the statement in its docstring.
+    """
+
+    text: str
+    verdict: str = "untested"
+    note: str = ""
+    tests: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        if self.verdict not in VERDICTS:
+            raise ValueError(f"verdict must be one of {VERDICTS} (got {self.verdict!r})")
+        if (self.verdict == "untested") != (not self.tests):
+            raise ValueError(f"a statement is 'untested' exactly when it names no tests "
+                             f"(got verdict {self.verdict!r} with {len(self.tests)} tests)")
+        object.__setattr__(self, "tests", tuple(self.tests))
+
+    def __str__(self) -> str:
+        return self.text
+
+
 @dataclass(frozen=True)
 class PaperFigure:
-    """One paper figure: how to compute it and how to draw it."""
+    """One paper figure: how to compute it and how to draw it.
+
+    ``statements`` are :class:`Statement` records; a plain string is taken as an untested
+    statement (``Statement(text)``).
+    """
 
     number: int
     title: str
     compute: Callable[[str], FigureData]
     plot: Callable[[FigureData, Path], None]
-    statements: tuple[str, ...] = ()
+    statements: tuple[Statement, ...] = ()
+
+    def __post_init__(self):
+        records = tuple(s if isinstance(s, Statement) else Statement(str(s))
+                        for s in self.statements)
+        object.__setattr__(self, "statements", records)
 
     def generate(self, folder: str | os.PathLike, resolution: str = "full") -> list[Path]:
         """Compute, save the data (``figure_NN.npz``) and draw the PNG (``figure_NN.png``)."""
@@ -146,8 +206,36 @@ def band_axis(ax, centres, every: int = 3) -> None:
     ax.xaxis.set_minor_formatter(NullFormatter())
 
 
+@contextlib.contextmanager
+def png_dpi(dpi: int):
+    """Within the block, :func:`close` writes the figures' PNGs at ``dpi`` dots per inch."""
+    global _png_dpi
+    check_positive("dpi", dpi)
+    previous, _png_dpi = _png_dpi, int(dpi)
+    try:
+        yield
+    finally:
+        _png_dpi = previous
+
+
+def plain_log_axis(ax, axis: str = "x") -> None:
+    """Label a logarithmic axis at 1, 2, 5 x 10^n with plain numbers (0.2, 5, 100).
+
+    Over less than about two decades matplotlib labels the minor ticks too, in a
+    ``2 x 10^0`` form whose labels run into each other; this keeps the labels readable.
+    """
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    target = ax.xaxis if axis == "x" else ax.yaxis
+    target.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+    target.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    target.set_minor_formatter(NullFormatter())
+
+
 def close(fig, target: Path) -> None:
+    """Write ``fig`` as a PNG to ``target`` (at :data:`DEFAULT_DPI` or the :func:`png_dpi`
+    setting) and release it."""
     import matplotlib.pyplot as plt
 
-    fig.savefig(target, dpi=120, format="png")
+    fig.savefig(target, dpi=_png_dpi, format="png")
     plt.close(fig)

@@ -12,25 +12,55 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import PaperFigure, close, metadata, new_axes_grid, register
+from .base import (PaperFigure, Statement, close, metadata, new_axes_grid, plain_log_axis,
+                   register)
 from .common import GROUNDS, PAPER_SPEED_M_S, system_for
 
 PHASES = {"0": 0.0, "pi": np.pi, "pi/2": np.pi / 2}
 DISTANCES_M = (8.0, 16.0)
 FREQUENCIES = {"ci": np.geomspace(2.0, 80.0, 12), "full": np.geomspace(1.0, 100.0, 121)}
 
+_TESTS = "tests/paper/test_figure_07_statements.py::"
+
 STATEMENTS = (
-    "For the case of symmetrical inputs (in phase, phi = 0) and the softer soil a broad peak "
-    "occurs in the transfer mobility at about 12 Hz. [...] For the stiffer ground this cut-on "
-    "frequency is at about 35 Hz.",
-    "For the case of out-of-phase loading, the vibration level is much reduced compared with "
-    "in-phase loading. The difference between these two loading cases is similar for the two "
-    "grounds and is greater at lower frequencies, gradually reducing above 40 Hz.",
-    "For the case of pi/2 phase difference in the loading, the response is about 3 dB lower "
-    "than for the in-phase loading. This difference is found for all frequencies up to 60 Hz, "
-    "for both distances and both types of ground.",
-    "the mobilities are equal at low frequencies, where the transmission is dominated by the "
-    "underlying half-space [...] with the soft soil having higher mobility above 6 Hz",
+    Statement(
+        "For the case of symmetrical inputs (in phase, phi = 0) and the softer soil a broad peak "
+        "occurs in the transfer mobility at about 12 Hz. [...] For the stiffer ground this "
+        "cut-on frequency is at about 35 Hz.",
+        "differs",
+        "Stiff ground: the in-phase peak lies within a third-octave of 35 Hz at both distances. "
+        "Soft ground: our in-phase mobility peaks at about 17 Hz at 8 m and 16 Hz at 16 m, not "
+        "within a third-octave of 12 Hz (the first higher Rayleigh mode does cut on near "
+        "12 Hz); the paper does not define its plotted quantity.",
+        (_TESTS + "test_stiff_ground_in_phase_peak_near_35_hz",
+         _TESTS + "test_soft_ground_in_phase_peak_near_12_hz")),
+    Statement(
+        "For the case of out-of-phase loading, the vibration level is much reduced compared "
+        "with in-phase loading. The difference between these two loading cases is similar for "
+        "the two grounds and is greater at lower frequencies, gradually reducing above 40 Hz.",
+        "agrees",
+        "Below 8 Hz the out-of-phase level is more than 10 dB below the in-phase one on both "
+        "grounds at both distances, the difference decreasing with frequency (tested below "
+        "8 Hz; the part above 40 Hz is not tested).",
+        (_TESTS + "test_antiphase_much_lower_at_low_frequency_difference_shrinking",)),
+    Statement(
+        "For the case of pi/2 phase difference in the loading, the response is about 3 dB lower "
+        "than for the in-phase loading. This difference is found for all frequencies up to "
+        "60 Hz, for both distances and both types of ground.",
+        "differs",
+        "Within 1 dB of -3 dB below 6 Hz for both grounds and distances; above ~10 Hz the "
+        "antisymmetric part of the loading is no longer small at the receiver and its cross "
+        "term with the symmetric part, whose sign depends on the side of the track, moves the "
+        "pi/2 curve by up to about +-10 dB from -3 dB.",
+        (_TESTS + "test_pi_over_2_about_3_db_below_in_phase_at_low_frequency",
+         _TESTS + "test_pi_over_2_about_3_db_below_up_to_60_hz")),
+    Statement(
+        "the mobilities are equal at low frequencies, where the transmission is dominated by "
+        "the underlying half-space [...] with the soft soil having higher mobility above 6 Hz",
+        "agrees",
+        "In phase: soft and stiff within 1 dB below 2 Hz, the soft ground more than 3 dB "
+        "higher from 8 to 25 Hz, at both distances.",
+        (_TESTS + "test_equal_at_low_frequency_soft_higher_above_6_hz",)),
 )
 
 
@@ -74,6 +104,7 @@ def plot(data, target) -> None:
             panel = "abcd"[2 * d + g]
             ax.set_title(f"({panel}) {distance:g} m, {ground} ground")
             ax.set_xlabel("Frequency [Hz]")
+            plain_log_axis(ax)
             ax.set_ylabel("Mobility |Y| [dB re 1 m/N]")
             ax.grid(True, which="both", alpha=0.3)
             ax.legend(fontsize=8)

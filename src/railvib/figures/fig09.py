@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import FigureData, PaperFigure, close, metadata, new_axes_grid, register
+from .base import (FigureData, PaperFigure, Statement, close, metadata, new_axes_grid,
+                   register)
 from .common import GROUNDS, PAPER_SPEED_M_S, system_for
 
 FREQUENCIES = {"ci": np.geomspace(2.0, 250.0, 8), "full": np.geomspace(1.0, 250.0, 61)}
@@ -32,23 +33,58 @@ WHEEL_CURVES = {
 }
 TRACKS = {"symmetric": "single-beam", "single": "two-rail"}
 
+_TESTS = "tests/paper/test_figure_09_statements.py::"
+
 STATEMENTS = (
-    "Although the two layered grounds show different track receptances (by up to 12 dB) at "
-    "lower frequencies, above 30 Hz the track stiffness dominates the response and the "
-    "receptance values have the same level of magnitude.",
-    "Comparing the results in Figures 9(a) and 9(c) the track receptances are similar at low "
-    "frequencies but above approximately 40 Hz the receptance of the single rail becomes "
-    "larger than that when both rails are excited, with the difference increasing to about "
-    "5 dB by 100 Hz.",
-    "This resonance frequency can be identified in Figure 9(a) at around 120 Hz for the soft "
-    "ground and slightly lower at 108 Hz for the stiff ground.",
-    "In Figure 9(c), the corresponding frequency where the receptances of the wheel and the "
-    "track on soft ground are equal occurs at around 120 Hz for the case of the vehicle with "
-    "J_w = 927 kg m^2 and around 138 Hz for the case of the vehicle with J_w = 600 kg m^2. For "
-    "the stiff ground the corresponding frequencies are 115 Hz and 130 Hz respectively.",
-    "For frequencies above 10 Hz, the wheel receptance of the two 14 DOF models is 6 dB or "
-    "8 dB higher than the 10 DOF model due to the added flexibility introduced by the roll "
-    "motion of the wheelsets.",
+    Statement(
+        "Although the two layered grounds show different track receptances (by up to 12 dB) "
+        "at lower frequencies, above 30 Hz the track stiffness dominates the response and the "
+        "receptance values have the same level of magnitude.",
+        "agrees",
+        "The grounds are 11.5 dB apart at 10 Hz (largest difference below 30 Hz within 3 dB of "
+        "12 dB for both loadings) and within 3 dB of each other at every frequency above "
+        "30 Hz.",
+        (_TESTS + "test_grounds_differ_by_up_to_12_db_at_low_frequency",
+         _TESTS + "test_grounds_agree_above_30_hz")),
+    Statement(
+        "Comparing the results in Figures 9(a) and 9(c) the track receptances are similar at "
+        "low frequencies but above approximately 40 Hz the receptance of the single rail "
+        "becomes larger than that when both rails are excited, with the difference increasing "
+        "to about 5 dB by 100 Hz.",
+        "differs",
+        "Above 40 Hz the single rail's receptance is larger at every frequency, 5.9 dB at "
+        "100 Hz, as stated; but below 10 Hz it is already 2.6-3.7 dB (soft) and 4.4 dB (stiff) "
+        "above the symmetric one, not similar: the moment of the one-rail load rolls the "
+        "sleeper on the ground, which adds about half the vertical compliance at the rail.",
+        (_TESTS + "test_single_rail_similar_at_low_frequency",
+         _TESTS + "test_single_rail_larger_above_40_hz_by_about_5_db_at_100_hz")),
+    Statement(
+        "This resonance frequency can be identified in Figure 9(a) at around 120 Hz for the "
+        "soft ground and slightly lower at 108 Hz for the stiff ground.",
+        "agrees",
+        "The 10-DOF wheel and the symmetric track receptances are equal at 120.7 Hz (soft) and "
+        "108.1 Hz (stiff) (tested: within 10 %, stiff below soft).",
+        (_TESTS + "test_symmetric_crossing_near_120_and_108_hz",)),
+    Statement(
+        "In Figure 9(c), the corresponding frequency where the receptances of the wheel and the "
+        "track on soft ground are equal occurs at around 120 Hz for the case of the vehicle "
+        "with J_w = 927 kg m^2 and around 138 Hz for the case of the vehicle with "
+        "J_w = 600 kg m^2. For the stiff ground the corresponding frequencies are 115 Hz and "
+        "130 Hz respectively.",
+        "agrees",
+        "Crossings at 121.0 and 137.8 Hz on the soft ground and 109.1 and 124.8 Hz on the "
+        "stiff ground (J_w = 927 and 600 kg m^2): within the tested 10 % of the paper's values "
+        "(the stiff-ground ones 5 % and 4 % lower), J_w = 600 above J_w = 927.",
+        (_TESTS + "test_single_rail_crossings",)),
+    Statement(
+        "For frequencies above 10 Hz, the wheel receptance of the two 14 DOF models is 6 dB or "
+        "8 dB higher than the 10 DOF model due to the added flexibility introduced by the roll "
+        "motion of the wheelsets.",
+        "agrees",
+        "From 20 Hz up within 0.5 dB of 6 and 8 dB (the rigid-wheelset limits 6.02 and "
+        "8.11 dB); at 10 Hz itself the primary suspension still adds 1-2 dB (7.15 and "
+        "9.79 dB).",
+        ("tests/unit/test_vehicle_figure9.py::test_14dof_is_6_or_8_db_above_10dof",)),
 )
 
 

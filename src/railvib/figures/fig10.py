@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import FigureData, PaperFigure, close, metadata, new_axes_grid, register
+from .base import (FigureData, PaperFigure, Statement, close, metadata, new_axes_grid,
+                   register)
 from .common import PAPER_SPEED_M_S
 
 #: The unevenness section of the scenarios of Figures 10 and 11.
@@ -24,9 +25,16 @@ FREQUENCY_RANGE_HZ = (1.0, 250.0)
 POINTS = {"ci": 61, "full": 401}
 
 STATEMENTS = (
-    "Figure 10 shows the auto-PSD of the unevenness of the two rails; that is the diagonal "
-    "elements of matrix P_in in Eq. (29). [...] The values are given with respect to "
-    "wavenumber and to frequency for train speed of 250 km/h.",
+    Statement(
+        "Figure 10 shows the auto-PSD of the unevenness of the two rails; that is the diagonal "
+        "elements of matrix P_in in Eq. (29). [...] The values are given with respect to "
+        "wavenumber and to frequency for train speed of 250 km/h.",
+        "agrees",
+        "Our Figure 10 is the diagonal of Pin of the nominal substitute input (the paper's "
+        "Steventon data are not available), per rad/m and per Hz at 250 km/h; both carry the "
+        "same mean square over the range.",
+        ("tests/paper/test_figure_10_11_statements.py::"
+         "test_figure_10_shows_the_diagonal_of_pin_per_rad_per_m_and_per_hz",)),
 )
 
 

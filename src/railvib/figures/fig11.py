@@ -11,15 +11,29 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import FigureData, PaperFigure, close, new_axes_grid, register
+from .base import FigureData, PaperFigure, Statement, close, new_axes_grid, register
 from .common import PAPER_SPEED_M_S
 from .fig10 import (caption_note, nominal_unevenness, shade_extrapolated, unevenness_metadata,
                     unevenness_wavenumbers)
 
+_TESTS = "tests/paper/test_figure_10_11_statements.py::"
+
 STATEMENTS = (
-    "It can be seen in Figure 11 that at wavelengths longer than 4 m (or at frequencies lower "
-    "than 20 Hz) the ratios of the PSDs is close to 1 and the phase is close to zero, "
-    "indicating that there is strong correlation between the two rails.",
+    Statement(
+        "It can be seen in Figure 11 that at wavelengths longer than 4 m (or at frequencies "
+        "lower than 20 Hz) the ratios of the PSDs is close to 1 and the phase is close to zero, "
+        "indicating that there is strong correlation between the two rails.",
+        "differs",
+        "For the nominal substitute input (the paper's Steventon data are not available): the "
+        "phase is zero and the coherence above 1/2 at every wavelength longer than 4 m, but "
+        "the ratio |P_LR|/P_LL is only 0.707 at 4 m, 0.85 at 4.5 m and reaches 0.9 at 4.9 m; "
+        "20 Hz at 250 km/h is a wavelength of 3.47 m, where the ratio is 0.49 (0.707 at "
+        "17.4 Hz = 4 m): the paper's '4 m' and '20 Hz' are not the same point either.",
+        (_TESTS + "test_strong_correlation_above_4_m",
+         _TESTS + "test_ratio_close_to_1_above_4_m",
+         _TESTS + "test_ratio_close_to_1_below_20_hz",
+         "tests/unit/test_unevenness_spectra.py::TestNominal::"
+         "test_coherence_follows_the_paper_and_the_measured_pattern")),
 )
 
 

@@ -16,7 +16,8 @@ import functools
 
 import numpy as np
 
-from .base import FigureData, PaperFigure, close, metadata, new_axes_grid, register
+from .base import (FigureData, PaperFigure, Statement, close, metadata, new_axes_grid,
+                   register)
 from .common import GROUNDS, PAPER_SPEED_M_S, system_for
 
 #: Band centres of the figures [Hz] and intervals per band of the band integrals.
@@ -27,14 +28,35 @@ POINTS_PER_BAND = {"ci": 2, "full": 6}
 AXLES = {"leading": 0, "trailing": 1}
 
 STATEMENTS = (
-    "At low frequency, where the vehicle receptance is much greater than that of the track "
-    "(see Figure 9(a)), the contact force is independent of the track receptance and thus the "
-    "results for the two grounds are identical.",
-    "As noted in Figure 9(a), these have equal magnitude at around 110 - 120 Hz, which is "
-    "identified as the coupled vehicle-track resonance and corresponds to a peak in the "
-    "contact force.",
-    "The results for the trailing wheelset can be seen to be higher than for the leading "
-    "wheelset between 2.5 and 8 Hz.",
+    Statement(
+        "At low frequency, where the vehicle receptance is much greater than that of the track "
+        "(see Figure 9(a)), the contact force is independent of the track receptance and thus "
+        "the results for the two grounds are identical.",
+        "agrees",
+        "The soft and stiff grounds give forces within 0.18 dB of each other (tested: 0.5 dB) "
+        "in the bands up to 10 Hz, for both wheelsets.",
+        ("tests/paper/test_figure_12_statements.py::test_grounds_identical_at_low_frequency",
+         "tests/unit/test_interaction.py::test_low_frequency_force_is_independent_of_the_track")),
+    Statement(
+        "As noted in Figure 9(a), these have equal magnitude at around 110 - 120 Hz, which is "
+        "identified as the coupled vehicle-track resonance and corresponds to a peak in the "
+        "contact force.",
+        "agrees",
+        "Above 20 Hz the highest band of each wheelset on each ground is the 100 Hz or the "
+        "125 Hz band (the wheel and track receptances cross at 120.7 Hz soft and 108.1 Hz "
+        "stiff, Figure 9).",
+        ("tests/paper/test_figure_12_statements.py::"
+         "test_peak_at_coupled_resonance_near_110_to_120_hz",)),
+    Statement(
+        "The results for the trailing wheelset can be seen to be higher than for the leading "
+        "wheelset between 2.5 and 8 Hz.",
+        "agrees",
+        "The trailing wheelset is 2.1, 1.7, 2.4, 4.4, 3.4 and 0.06 dB above the leading one in "
+        "the 2.5-8 Hz bands (figure data, soft ground; stiff within 0.2 dB of these); the "
+        "test, on a spring bed in CI and on both grounds in the slow suite, requires it higher "
+        "in every band from 2.5 to 6.3 Hz and the curves to meet at 8-10 Hz.",
+        ("tests/unit/test_interaction_paper.py::"
+         "test_trailing_wheelset_above_leading_between_2_5_and_8_hz",)),
 )
 
 

@@ -9,17 +9,39 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import FigureData, PaperFigure, band_axis, close, metadata, new_axes_grid, register
+from .base import (FigureData, PaperFigure, Statement, band_axis, close, metadata,
+                   new_axes_grid, register)
 from .common import GROUNDS, PASSBY_RESOLUTION, RECEIVERS_M, passby_for
 
+_SLOW = "tests/paper/test_passby_statements.py::"
+_CI = "tests/paper/test_figure_13_17_ci_statements.py::"
+
 STATEMENTS = (
-    "it can be seen that the dynamic component dominates the response at frequencies above "
-    "4 Hz. Below 4 Hz, where the quasi-static response is significant, the response is "
-    "similar for the two ground types.",
-    "Above 6 Hz the soft ground shows higher vibration levels (up to 20 dB at 16 Hz, close to "
-    "the cut-on frequency of the soft ground, see Figure 7).",
-    "At higher frequency, above 50 Hz for 8 m and 35 Hz for 16 m, the soft ground shows lower "
-    "vibration levels due to a greater influence of damping",
+    Statement(
+        "it can be seen that the dynamic component dominates the response at frequencies above "
+        "4 Hz. Below 4 Hz, where the quasi-static response is significant, the response is "
+        "similar for the two ground types.",
+        "agrees",
+        "The dynamic part carries more than half of every band's mean square above 4 Hz and "
+        "more than 90 % from 8 Hz up; the quasi-static part is within 3 dB of the total in a "
+        "band below 4 Hz, both grounds and distances (slow tests, 1-250 Hz). 'Similar for the "
+        "two grounds' below 4 Hz is not tested.",
+        (_SLOW + "test_dynamic_part_dominates_above_4_hz",
+         _SLOW + "test_quasi_static_matters_below_4_hz")),
+    Statement(
+        "Above 6 Hz the soft ground shows higher vibration levels (up to 20 dB at 16 Hz, close "
+        "to the cut-on frequency of the soft ground, see Figure 7).",
+        "agrees",
+        "The soft ground is higher in the 8-31.5 Hz bands at both distances, its largest "
+        "excess in 6.3-40 Hz between 10 and 30 dB (slow test).",
+        (_SLOW + "test_soft_above_stiff_from_6_hz_up_to_about_20_db_at_16_hz",)),
+    Statement(
+        "At higher frequency, above 50 Hz for 8 m and 35 Hz for 16 m, the soft ground shows "
+        "lower vibration levels due to a greater influence of damping",
+        "agrees",
+        "In the CI data (bands up to 63 Hz) the soft ground is below the stiff one in the "
+        "63 Hz band at 8 m and in the 40-63 Hz bands at 16 m; higher bands are not tested.",
+        (_CI + "test_figure_13_soft_ground_lower_at_high_frequency",)),
 )
 
 

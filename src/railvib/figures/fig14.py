@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import FigureData, PaperFigure, band_axis, close, metadata, new_axes_grid, register
+from .base import (FigureData, PaperFigure, Statement, band_axis, close, metadata,
+                   new_axes_grid, register)
 from .common import GROUNDS, PASSBY_RESOLUTION, RECEIVERS_M, leading_axle_force_levels, passby_for
 
 CASES = {
@@ -20,18 +21,48 @@ CASES = {
              title="unsprung mass only"),
 }
 
+_SLOW = "tests/paper/test_passby_statements.py::"
+_CI = "tests/paper/test_figure_13_17_ci_statements.py::"
+
 STATEMENTS = {
-    14: ("Figure 14(a) shows that the contact force is almost independent of the number of "
-         "strips used for the track/ground loading (N_s = 1 and N_s = 8) for both ground types.",
-         "for the soft ground, using a uniform track/ground loading distribution underestimates "
-         "the predicted vibration level compared with the nominal case by up to about 3 dB at "
-         "40 Hz for a distance of 8 m and at 31.5 Hz for 16 m from the track. For the stiff "
-         "ground [...] the maximum underestimation of 5 dB at 80 Hz for 8 m from the track."),
-    15: ("the differences between the two models occur mainly in the frequency range below "
-         "10 Hz where the dynamics of the sprung mass and the suspension contribute to the "
-         "wheelset response. For both cases Figure 15 show differences of up to around 8 dB.",
-         "In Figure 15(b), below 2 to 3 Hz the total response is dominated by the quasi-static "
-         "excitation which is independent of the dynamic properties of the vehicle."),
+    14: (Statement(
+            "Figure 14(a) shows that the contact force is almost independent of the number of "
+            "strips used for the track/ground loading (N_s = 1 and N_s = 8) for both ground "
+            "types.",
+            "agrees",
+            "Within 1 dB in every band of the CI data (2-63 Hz), both grounds.",
+            (_CI + "test_figure_14_contact_force_almost_independent_of_the_strips",)),
+         Statement(
+            "for the soft ground, using a uniform track/ground loading distribution "
+            "underestimates the predicted vibration level compared with the nominal case by up "
+            "to about 3 dB at 40 Hz for a distance of 8 m and at 31.5 Hz for 16 m from the "
+            "track. For the stiff ground [...] the maximum underestimation of 5 dB at 80 Hz for "
+            "8 m from the track.",
+            "agrees",
+            "Soft ground: the largest underestimation in 20-80 Hz at 8 m is 1.5-6 dB (slow "
+            "test); in the CI data 3 +- 1 dB, at 40 Hz for 8 m and at 31.5 Hz for 16 m. The "
+            "stiff ground's 5 dB at 80 Hz is not tested (beyond the CI bands).",
+            (_SLOW + "test_one_strip_underestimates_the_ground_vibration",
+             _CI + "test_figure_14_one_strip_underestimates_at_16_m_near_31_5_hz"))),
+    15: (Statement(
+            "the differences between the two models occur mainly in the frequency range below "
+            "10 Hz where the dynamics of the sprung mass and the suspension contribute to the "
+            "wheelset response. For both cases Figure 15 show differences of up to around "
+            "8 dB.",
+            "agrees",
+            "Soft ground: below 10 Hz the largest difference of the total level is 3-12 dB, "
+            "above 20 Hz below 1 dB (slow test).",
+            (_SLOW + "test_unsprung_only_differs_below_10_hz_by_up_to_about_8_db",)),
+         Statement(
+            "In Figure 15(b), below 2 to 3 Hz the total response is dominated by the "
+            "quasi-static excitation which is independent of the dynamic properties of the "
+            "vehicle.",
+            "agrees",
+            "In the CI data the unsprung-mass and 10-DOF totals are within 1 dB of each other "
+            "in the 2 and 2.5 Hz bands (both grounds and distances), while they differ by more "
+            "than 5 dB at 4-5 Hz; the quasi-static part itself does not depend on the vehicle "
+            "(an exact identity, tests/unit/test_passby_system.py).",
+            (_CI + "test_figure_15_quasi_static_dominates_below_2_to_3_hz",))),
 }
 
 
@@ -63,7 +94,8 @@ def _plot(number: int, data: FigureData, target) -> None:
     centres = a["band_centre_hz"]
     ax = axes[0, 0]
     for g, (ground, style) in enumerate(zip(GROUNDS, ("-", "--"))):
-        ax.semilogx(centres, a["force_difference_db"][g], style, color="k", label=f"{ground}")
+        ax.semilogx(centres, a["force_difference_db"][g], style, color="k",
+                    label=f"{ground} ground")
     ax.set_ylabel("Contact force level difference [dB]")
     ax.set_title("(a) contact force, leading axle")
     ax = axes[0, 1]
@@ -81,7 +113,9 @@ def _plot(number: int, data: FigureData, target) -> None:
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle(f"Figure {number}: {CASES[number]['title']} minus the nominal model "
-                 "(single beam, Ns = 8, 10-DOF, 250 km/h)", fontsize=10)
+                 "(single beam, Ns = 8, 10-DOF, 250 km/h);\nfully correlated nominal unevenness "
+                 "(substitute for the paper's Steventon data: ORE B176 low, k$^{-3}$ below 1 m)",
+                 fontsize=10)
     close(fig, target)
 
 

@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import FigureData, PaperFigure, close, metadata, new_axes_grid, register
+from .base import (FigureData, PaperFigure, Statement, close, metadata, new_axes_grid,
+                   register)
 from .common import GROUNDS, PAPER_SPEED_M_S, system_for
 from .fig12 import (band_axis, band_grid, cached_compute, force_bands, input_caption,
                     unevenness_note)
@@ -29,15 +30,39 @@ MODELS = {
     "partially correlated, J_w = 600": ("partial", 600.0),
 }
 
+_TESTS = "tests/paper/test_figure_16_statements.py::"
+
 STATEMENTS = (
-    "In Figure 16 the models with uncorrelated unevenness show much lower force levels in the "
-    "frequency range 3 - 12 Hz, with a maximum difference of 8 dB at 3 Hz.",
-    "In the frequency bands 12.5 to 50 Hz the model with J_w = 927 kg m^2 shows similar force "
-    "level to the fully correlated model. Above 50 Hz this model starts to show higher contact "
-    "forces, with a maximum at 100 Hz due to the resonance of the wheelset rotation on the "
-    "track stiffness.",
-    "The model with J_w = 600 kg m^2 shows a similar trend but it is about 2 dB lower the peak "
-    "occurs at a higher frequency.",
+    Statement(
+        "In Figure 16 the models with uncorrelated unevenness show much lower force levels in "
+        "the frequency range 3 - 12 Hz, with a maximum difference of 8 dB at 3 Hz.",
+        "differs",
+        "Not reproducible in a mirror-symmetric linear model with equal auto-spectra, where "
+        "uncorrelated rails are never more than 3.01 dB below the fully correlated force (the "
+        "symmetric part alone gives half of it). We get +2.7 dB at 3.15 Hz and at most -2.6 dB "
+        "(6.3 Hz) in 3-12 Hz (J_w = 927), and +9 to +17 dB below 3 Hz, where the wheelsets "
+        "roll on the primary springs of bogies that do not roll.",
+        ("tests/unit/test_interaction_paper.py::"
+         "test_uncorrelated_unevenness_lowers_the_force_by_up_to_8_db_at_3_hz",)),
+    Statement(
+        "In the frequency bands 12.5 to 50 Hz the model with J_w = 927 kg m^2 shows similar "
+        "force level to the fully correlated model. Above 50 Hz this model starts to show "
+        "higher contact forces, with a maximum at 100 Hz due to the resonance of the wheelset "
+        "rotation on the track stiffness.",
+        "agrees",
+        "J_w = 927 kg m^2: within 0.6 dB of the nominal model in 12.5-50 Hz (tested: 2 dB, "
+        "both correlations), higher in the 63-125 Hz bands with its maximum (+1.3 dB soft, "
+        "+1.0 dB stiff, partially correlated) in the 100 Hz band.",
+        (_TESTS + "test_jw927_similar_12_5_to_50_hz",
+         _TESTS + "test_jw927_higher_above_50_hz_maximum_at_100_hz")),
+    Statement(
+        "The model with J_w = 600 kg m^2 shows a similar trend but it is about 2 dB lower the "
+        "peak occurs at a higher frequency.",
+        "agrees",
+        "J_w = 600 kg m^2 is 2 +- 1 dB below the J_w = 927 model in the 25-80 Hz bands and "
+        "peaks at 160 Hz, above the 100 Hz of J_w = 927 (its peak is not lower; the sentence "
+        "is garbled).",
+        (_TESTS + "test_jw600_peak_at_a_higher_frequency", _TESTS + "test_jw600_about_2_db_lower")),
 )
 
 

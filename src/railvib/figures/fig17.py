@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import FigureData, PaperFigure, band_axis, close, metadata, new_axes_grid, register
+from .base import (FigureData, PaperFigure, Statement, band_axis, close, metadata,
+                   new_axes_grid, register)
 from .common import GROUNDS, PASSBY_RESOLUTION, RECEIVERS_M, passby_for
 
 #: (label, correlation, J_w [kg m^2]) in the paper's legend order.
@@ -19,18 +20,51 @@ VARIANTS = (("uncorrelated, J_w = 927", "none", 927.0),
             ("partially correlated, J_w = 927", "partial", 927.0),
             ("partially correlated, J_w = 600", "partial", 600.0))
 
+_SLOW = "tests/paper/test_passby_statements.py::"
+
 STATEMENTS = (
-    "Below 4 Hz the response is dominated by the quasi-static excitation so the correlation of "
-    "the dynamic loads does not affect the response.",
-    "For the cases where uncorrelated excitation is assumed on the two rails, above 4 Hz and up "
-    "to 63 Hz for the model with J_w = 927 kg m^2 (and 80 Hz for the model with J_w = 600) the "
-    "response predicted in one-third octave bands is a constant value of 3 dB lower than the "
-    "case of the symmetric (fully correlated) loading.",
-    "For the cases with correlated but not symmetric unevenness the predictions show that the "
-    "response has similar levels with the fully correlated case for frequencies below 20 Hz "
-    "[...] Above 20 Hz the vibration levels decrease and tend to the -3 dB value of the "
-    "uncorrelated case.",
-    "At high frequency the response increases notably for all the non-symmetric loading cases.",
+    Statement(
+        "Below 4 Hz the response is dominated by the quasi-static excitation so the "
+        "correlation of the dynamic loads does not affect the response.",
+        "agrees",
+        "In the CI data every two-rail variant is within 1.5 dB of the nominal model in the 2, "
+        "2.5 and 3.15 Hz bands (both grounds and distances).",
+        ("tests/paper/test_figure_13_17_ci_statements.py::"
+         "test_figure_17_correlation_does_not_matter_below_4_hz",)),
+    Statement(
+        "For the cases where uncorrelated excitation is assumed on the two rails, above 4 Hz "
+        "and up to 63 Hz for the model with J_w = 927 kg m^2 (and 80 Hz for the model with "
+        "J_w = 600) the response predicted in one-third octave bands is a constant value of "
+        "3 dB lower than the case of the symmetric (fully correlated) loading.",
+        "differs",
+        "Within 0.5 dB of -3 dB in 6.3-12.5 Hz for both J_w, grounds and distances, but for "
+        "J_w = 927 ours stays near -3 dB only up to 16 Hz on the soft ground (-0.8 dB at "
+        "20 Hz, +1.1 to +3.4 dB from 25 Hz) and up to 31.5 Hz on the stiff ground (-0.2 dB at "
+        "40 Hz): the sleeper and wheelset roll responses raise the antisymmetric part above "
+        "~20-40 Hz.",
+        (_SLOW + "test_uncorrelated_3_db_below_in_the_low_dynamic_range",
+         _SLOW + "test_uncorrelated_about_3_db_below_up_to_63_hz")),
+    Statement(
+        "For the cases with correlated but not symmetric unevenness the predictions show that "
+        "the response has similar levels with the fully correlated case for frequencies below "
+        "20 Hz [...] Above 20 Hz the vibration levels decrease and tend to the -3 dB value of "
+        "the uncorrelated case.",
+        "differs",
+        "Within 1 dB of the fully correlated case in 1-16 Hz (both grounds), as stated. Above "
+        "20 Hz on the stiff ground ours falls to -1.9/-2.0 dB at 25-31.5 Hz as stated, but on "
+        "the soft ground it rises instead (+0.9 to +3.4 dB from 25 Hz), the roll responses "
+        "again; above ~28 Hz the substitute input is incoherent, so partially correlated = "
+        "uncorrelated there (its coherence: below 0.31 under 3 m, above 23 Hz).",
+        ("tests/paper/test_figure_10_11_statements.py::test_weak_correlation_at_short_wavelengths",
+         _SLOW + "test_partially_correlated_close_to_full_below_20_hz",
+         _SLOW + "test_partially_correlated_tends_to_minus_3_db_above_20_hz")),
+    Statement(
+        "At high frequency the response increases notably for all the non-symmetric loading "
+        "cases.",
+        "agrees",
+        "The uncorrelated J_w = 927 case exceeds the nominal one by more than 1 dB somewhere in "
+        "80-160 Hz on both grounds (slow test; the other cases are not tested).",
+        (_SLOW + "test_non_symmetric_loading_increases_the_response_around_100_hz",)),
 )
 
 
@@ -64,7 +98,7 @@ def plot(data: FigureData, target) -> None:
             ax = axes[j, g]
             for v, (label, _, _) in enumerate(VARIANTS):
                 ax.semilogx(centres, a["ground_difference_db"][g, v, :, j], styles[v],
-                            color="k", label=label)
+                            color="k", label=label.replace("J_w", "$J_w$") + " kg m$^2$")
             ax.axhline(0.0, color="0.6", lw=0.8)
             ax.axhline(-3.0, color="0.8", lw=0.8)
             ax.set_title(f"({'abcd'[2 * j + g]}) {y:g} m, {ground} ground")
@@ -72,9 +106,12 @@ def plot(data: FigureData, target) -> None:
             band_axis(ax, centres)
             ax.set_ylabel("Level difference [dB]")
             ax.grid(True, which="both", alpha=0.3)
-            ax.legend(fontsize=7)
-    fig.suptitle("Figure 17: two-rail track, 14-DOF vehicle, non-symmetric unevenness minus "
-                 "the nominal fully correlated model (substitute unevenness input)", fontsize=10)
+            ax.legend(fontsize=8)
+    fig.suptitle("Figure 17: total ground vibration level, two-rail track + 14-DOF vehicle with "
+                 "non-symmetric unevenness minus the nominal fully correlated model\n(single "
+                 "beam, 10-DOF; 250 km/h, Ns = 8, four cars); auto-spectra of the nominal "
+                 "unevenness (substitute for the paper's Steventon data: ORE B176 low, "
+                 "k$^{-3}$ below 1 m)", fontsize=10)
     close(fig, target)
 
 

@@ -1,0 +1,168 @@
+"""Render the images of the docs' figure gallery (docs/gallery.rst) with railvib's figure code.
+
+Usage (from the repository root)::
+
+    python docs/scripts/render_gallery.py [--resolution full|ci] [--only N ...] [--dpi 100]
+
+Each figure is computed by :mod:`railvib.figures` (the same code as ``railvib figures``), one
+after the other, and drawn to ``docs/_static/gallery/figure_NN.png`` at a small resolution for
+the web (``--dpi``, default 100). ``docs/_static/gallery/stamp.json`` records for every image
+the resolution of its data, the railvib version, the git commit (and whether the tree had
+uncommitted changes), the time taken and the figure's unevenness extrapolation note; the
+gallery page prints these from the stamp. With ``--only`` the other figures' images and stamp
+entries are kept. The Sphinx build never computes a figure: it shows the committed images.
+
+Each image is written through a temporary file, so a failed or interrupted figure leaves the
+previous image and its stamp entry in place; the script goes on with the next figure and ends
+with status 1, naming the figures that failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import logging
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Sequence
+
+REPO = Path(__file__).resolve().parents[2]
+GALLERY = REPO / "docs" / "_static" / "gallery"
+STAMP_NAME = "stamp.json"
+DEFAULT_DPI = 100
+#: Images above this size are reported (the docs keep each image well under 300 KB).
+MAX_PNG_BYTES = 300_000
+
+log = logging.getLogger("render_gallery")
+
+
+def git_commit(repo: Path = REPO) -> tuple[str, bool]:
+    """The checked-out commit and whether tracked files have uncommitted changes."""
+    def git(*args):
+        return subprocess.run(["git", "-C", str(repo), *args], capture_output=True, text=True,
+                              check=True).stdout.strip()
+
+    try:
+        commit = git("rev-parse", "HEAD")
+        dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown", False
+    return commit, dirty
+
+
+def png_name(number: int) -> str:
+    return f"figure_{number:02d}.png"
+
+
+def read_stamp(folder: Path) -> dict:
+    """The stamp of ``folder`` (``{"figures": {}}`` if there is none)."""
+    path = folder / STAMP_NAME
+    if not path.is_file():
+        return {"figures": {}}
+    return json.loads(path.read_text())
+
+
+def write_json(path: Path, payload: dict) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    with os.fdopen(fd, "w") as stream:
+        json.dump(payload, stream, indent=2, sort_keys=True)
+        stream.write("\n")
+    os.chmod(tmp, 0o644)  # mkstemp's files are private; the stamp is committed with the docs
+    os.replace(tmp, path)
+
+
+def render(number: int, resolution: str, folder: Path, dpi: int) -> dict:
+    """Compute and draw one figure into ``folder``; returns its stamp entry."""
+    from railvib.figures import FIGURES
+    from railvib.figures.base import png_dpi
+
+    figure = FIGURES[number]
+    start = time.perf_counter()
+    data = figure.compute(resolution)
+    computed = time.perf_counter()
+    target = folder / png_name(number)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=".png", dir=folder)
+    os.close(fd)
+    try:
+        with png_dpi(dpi):
+            figure.plot(data, Path(tmp))
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, target)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    size = target.stat().st_size
+    if size > MAX_PNG_BYTES:
+        log.warning("figure %d: %s is %d KB (above %d KB); lower --dpi", number, target.name,
+                    size // 1000, MAX_PNG_BYTES // 1000)
+    metadata = data.metadata
+    return {
+        "png": target.name,
+        "resolution": metadata.get("resolution", resolution),
+        "railvib_version": metadata.get("railvib_version"),
+        "dpi": dpi,
+        "bytes": size,
+        "compute_seconds": round(computed - start, 1),
+        "plot_seconds": round(time.perf_counter() - computed, 1),
+        "extrapolation": metadata.get("extrapolation"),
+        "rendered_utc": datetime.datetime.now(datetime.timezone.utc).strftime(
+            "%Y-%m-%dT%H:%M:%SZ"),
+    }
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    from railvib.figures import FIGURES
+    from railvib.figures.base import RESOLUTIONS
+
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--resolution", choices=RESOLUTIONS, default="full",
+                        help="resolution of the figure data: 'full' (default, what "
+                             "`railvib figures` draws) or the reduced 'ci' one of the "
+                             "regression tests")
+    parser.add_argument("--only", metavar="N", type=int, action="append",
+                        help="render only figure N (repeatable; default: every figure)")
+    parser.add_argument("--dpi", type=int, default=DEFAULT_DPI,
+                        help=f"dots per inch of the PNGs (default {DEFAULT_DPI})")
+    parser.add_argument("--output", type=Path, default=GALLERY,
+                        help="folder of the images and stamp (default docs/_static/gallery)")
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
+    numbers = sorted(FIGURES) if args.only is None else sorted(set(args.only))
+    unknown = [n for n in numbers if n not in FIGURES]
+    if unknown:
+        parser.error(f"no paper figure {unknown[0]} is reproduced; available: "
+                     f"{', '.join(str(n) for n in sorted(FIGURES))}")
+    if args.dpi <= 0:
+        parser.error(f"--dpi must be > 0 (got {args.dpi})")
+
+    args.output.mkdir(parents=True, exist_ok=True)
+    stamp = read_stamp(args.output)
+    commit, dirty = git_commit()
+    failed = []
+    for number in numbers:
+        log.info("figure %d at the %s resolution ...", number, args.resolution)
+        try:
+            entry = render(number, args.resolution, args.output, args.dpi)
+        except Exception:  # one figure's failure must not lose the others
+            log.exception("figure %d failed; its previous image (if any) is kept", number)
+            failed.append(number)
+            continue
+        entry.update(git_commit=commit, git_dirty=dirty)
+        stamp["figures"][str(number)] = entry
+        # Written after every figure, so an interrupted run keeps what it has done.
+        write_json(args.output / STAMP_NAME, stamp)
+        log.info("figure %d: %.1f s compute, %.1f s plot, %d KB", number,
+                 entry["compute_seconds"], entry["plot_seconds"], entry["bytes"] // 1000)
+    if failed:
+        log.error("figures that failed: %s", ", ".join(str(n) for n in failed))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

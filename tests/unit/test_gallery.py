@@ -1,0 +1,231 @@
+"""The docs gallery's verdicts on the paper's statements agree with the tests that check them.
+
+Each paper figure's statements are :class:`railvib.figures.Statement` records (the quoted
+sentence, the verdict "agrees" / "differs" / "untested", our numbers and the tests that check
+it); the gallery (docs/gallery.rst, built by docs/conf.py) shows them. Here they are held
+against the test suite itself, read with :mod:`ast` (no test is imported or run): a test
+"quotes" a statement when a passage in double quotes of its docstring shares a fragment
+(split at ``[...]``, whitespace and case normalised) with the statement's text. A statement
+quoted by a strict ``xfail`` test must be "differs"; one that is "differs" must name such a
+test; every named test must exist and quote the statement.
+"""
+
+from __future__ import annotations
+
+import ast
+import importlib.util
+import json
+import re
+from functools import lru_cache
+from pathlib import Path
+from typing import NamedTuple
+
+import pytest
+
+from railvib.figures import FIGURES, VERDICTS, PaperFigure, Statement
+
+REPO = Path(__file__).resolve().parents[2]
+TESTS = REPO / "tests"
+#: Shorter common fragments ("above 10 Hz") would tie unrelated sentences together.
+MIN_FRAGMENT = 25
+
+
+class StatementTest(NamedTuple):
+    node_id: str          # path::function, relative to the repository root
+    quotes: tuple[str, ...]
+    strict_xfail: bool
+    xfail_reason: str
+
+
+def normalised(text: str) -> str:
+    return " ".join(text.replace("\u2013", "-").split()).lower().strip(" .,;:")
+
+
+def fragments(text: str) -> list[str]:
+    """The normalised pieces of a quotation between its omissions."""
+    pieces = re.split(r"\[\.\.\.\]|\.\.\.", text)
+    return [p for p in (normalised(piece) for piece in pieces) if len(p) >= MIN_FRAGMENT]
+
+
+def quotes_statement(quotes, statement_text: str) -> bool:
+    mine = fragments(statement_text)
+    for quote in quotes:
+        for piece in fragments(quote):
+            if any(piece in fragment or fragment in piece for fragment in mine):
+                return True
+    return False
+
+
+def _xfail(decorators) -> tuple[bool, str]:
+    for decorator in decorators:
+        if not (isinstance(decorator, ast.Call) and ast.unparse(decorator.func).endswith(
+                "mark.xfail")):
+            continue
+        keywords = {k.arg: k.value for k in decorator.keywords}
+        strict = isinstance(keywords.get("strict"), ast.Constant) and keywords["strict"].value
+        reason = keywords.get("reason")
+        reason_text = reason.value if isinstance(reason, ast.Constant) else ""
+        return bool(strict), str(reason_text)
+    return False, ""
+
+
+@lru_cache(maxsize=None)
+def statement_tests() -> tuple[StatementTest, ...]:
+    """Every test function of the suite with the double-quoted passages of its docstring."""
+    found = []
+    for path in sorted(TESTS.rglob("test_*.py")):
+        tree = ast.parse(path.read_text(), filename=str(path))
+        prefix = path.relative_to(REPO).as_posix()
+        functions = [(prefix, node) for node in tree.body]
+        functions += [(f"{prefix}::{cls.name}", node) for cls in tree.body
+                      if isinstance(cls, ast.ClassDef) for node in cls.body]
+        for scope, node in functions:
+            if not (isinstance(node, ast.FunctionDef) and node.name.startswith("test_")):
+                continue
+            node_id = f"{scope}::{node.name}"
+            docstring = ast.get_docstring(node) or ""
+            quotes = tuple(re.findall(r'"([^"]+)"', docstring))
+            strict, reason = _xfail(node.decorator_list)
+            found.append(StatementTest(node_id, quotes, strict, reason))
+    return tuple(found)
+
+
+def all_statements():
+    return [pytest.param(number, i, statement, id=f"figure{number}-{i + 1}")
+            for number, figure in sorted(FIGURES.items())
+            for i, statement in enumerate(figure.statements)]
+
+
+STATEMENTS = all_statements()
+
+
+def test_every_figure_has_statement_records():
+    for number, figure in FIGURES.items():
+        assert figure.statements, f"figure {number} has no paper statements"
+        assert all(isinstance(s, Statement) for s in figure.statements)
+
+
+@pytest.mark.parametrize("number, index, statement", STATEMENTS)
+def test_named_tests_exist_and_quote_the_statement(number, index, statement):
+    by_id = {t.node_id: t for t in statement_tests()}
+    for node_id in statement.tests:
+        assert node_id in by_id, f"figure {number}: no test {node_id}"
+        assert quotes_statement(by_id[node_id].quotes, statement.text), (
+            f"figure {number}: {node_id} does not quote {statement.text[:60]!r}...")
+
+
+@pytest.mark.parametrize("number, index, statement", STATEMENTS)
+def test_every_test_quoting_a_statement_is_named_by_it(number, index, statement):
+    quoting = {t.node_id for t in statement_tests() if quotes_statement(t.quotes,
+                                                                        statement.text)}
+    missing = quoting - set(statement.tests)
+    assert not missing, f"figure {number}, statement {index + 1}: also tested by {missing}"
+
+
+@pytest.mark.parametrize("number, index, statement", STATEMENTS)
+def test_verdict_follows_the_strict_xfail_markers(number, index, statement):
+    """A statement is "differs" exactly when one of its tests is a strict expected failure
+    (whose reason gives our numbers); "agrees" when it has tests and none fails."""
+    by_id = {t.node_id: t for t in statement_tests()}
+    failing = [node_id for node_id in statement.tests if by_id[node_id].strict_xfail]
+    if statement.verdict == "differs":
+        assert failing, f"figure {number}: 'differs' but no strict xfail among its tests"
+    elif statement.verdict == "agrees":
+        assert statement.tests and not failing, (
+            f"figure {number}: 'agrees' but {failing or 'no test'}")
+    else:
+        assert not statement.tests
+    assert statement.note, f"figure {number}, statement {index + 1}: no note with our numbers"
+
+
+def test_an_xfail_reason_is_a_note_with_numbers():
+    """Strict xfails that quote a statement state our numbers (a digit in the reason)."""
+    for test in statement_tests():
+        if test.strict_xfail and any(quotes_statement(test.quotes, s.text)
+                                     for f in FIGURES.values() for s in f.statements):
+            assert re.search(r"\d", test.xfail_reason), test.node_id
+
+
+def test_quote_matching_is_not_trivial():
+    """The matcher ties a quotation to its own statement and not to another figure's."""
+    seven, seventeen = FIGURES[7].statements[2].text, FIGURES[17].statements[1].text
+    quote = ("For the case of pi/2 phase difference in the loading, the response is about 3 dB "
+             "lower than for the in-phase loading.")
+    assert quotes_statement([quote], seven)
+    assert not quotes_statement([quote], seventeen)
+    assert not quotes_statement(["3 dB lower"], seven)  # shorter than a fragment
+
+
+def test_statement_records_validate():
+    with pytest.raises(ValueError, match="verdict"):
+        Statement("text", "maybe", "note", ("tests/x.py::test_y",))
+    with pytest.raises(ValueError, match="untested"):
+        Statement("text", "agrees", "note")
+    with pytest.raises(ValueError, match="untested"):
+        Statement("text", "untested", "note", ("tests/x.py::test_y",))
+    assert set(VERDICTS) == {"agrees", "differs", "untested"}
+
+
+def test_plain_string_statements_still_work():
+    """A figure registered with plain strings (the former form) gets untested records."""
+    figure = PaperFigure(99, "t", compute=lambda r: None, plot=lambda d, t: None,
+                         statements=("A sentence of the paper.",))
+    assert figure.statements == (Statement("A sentence of the paper."),)
+    assert str(figure.statements[0]) == "A sentence of the paper."
+
+
+# --- the gallery page and its images -------------------------------------------------------
+
+GALLERY = REPO / "docs" / "_static" / "gallery"
+
+
+def load_conf():
+    spec = importlib.util.spec_from_file_location("railvib_docs_conf", REPO / "docs" / "conf.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_figure_has_a_small_committed_image_with_a_stamp():
+    stamp = json.loads((GALLERY / "stamp.json").read_text())["figures"]
+    for number in FIGURES:
+        entry = stamp[str(number)]
+        png = GALLERY / entry["png"]
+        assert png.is_file() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert png.stat().st_size < 300_000, png.name
+        assert entry["resolution"] in ("ci", "full")
+        assert entry["railvib_version"] and entry["git_commit"]
+
+
+def test_gallery_rst_shows_image_verdicts_and_resolution_of_every_figure():
+    rst = load_conf().reproduced_figures_rst()
+    stamp = json.loads((GALLERY / "stamp.json").read_text())["figures"]
+    for number, figure in FIGURES.items():
+        assert f".. figure:: /_static/gallery/figure_{number:02d}.png" in rst
+        assert f"resolution ``{stamp[str(number)]['resolution']}``" in rst
+        for statement in figure.statements:
+            assert normalised(statement.text)[:40] in normalised(rst.replace("\\", ""))
+    for verdict in ("agrees", "differs"):
+        assert f"**{verdict}**" in rst
+
+
+def test_gallery_rst_says_when_an_image_is_missing(tmp_path):
+    conf = load_conf()
+    rst = conf.reproduced_figures_rst(gallery=tmp_path)
+    assert "not rendered yet" in rst and ".. figure::" not in rst
+
+
+def test_render_script_writes_image_and_stamp(tmp_path):
+    """The render script on a cheap stand-in figure: PNG, stamp entry, other entries kept."""
+    spec = importlib.util.spec_from_file_location(
+        "render_gallery", REPO / "docs" / "scripts" / "render_gallery.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    (tmp_path / "stamp.json").write_text(json.dumps({"figures": {"7": {"png": "x"}}}))
+    assert script.main(["--resolution", "ci", "--only", "10", "--output", str(tmp_path),
+                        "--dpi", "60"]) == 0
+    stamp = json.loads((tmp_path / "stamp.json").read_text())["figures"]
+    assert set(stamp) == {"7", "10"}
+    assert stamp["10"]["resolution"] == "ci" and stamp["10"]["dpi"] == 60
+    assert (tmp_path / "figure_10.png").stat().st_size > 1000
+    assert not list(tmp_path.glob(".*"))  # no temporary file left behind
