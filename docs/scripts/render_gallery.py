@@ -10,7 +10,9 @@ the web (``--dpi``, default 100). ``docs/_static/gallery/stamp.json`` records fo
 the resolution of its data, the railvib version, the git commit (and whether the tree had
 uncommitted changes), the time taken and the figure's unevenness extrapolation note; the
 gallery page prints these from the stamp. With ``--only`` the other figures' images and stamp
-entries are kept. The Sphinx build never computes a figure: it shows the committed images.
+entries are kept. An image larger than ``MAX_PNG_BYTES`` is drawn again at a lower dpi (the
+stamp records the dpi used). The Sphinx build never computes a figure: it shows the committed
+images.
 
 Each image is written through a temporary file, so a failed or interrupted figure leaves the
 previous image and its stamp entry in place; the script goes on with the next figure and ends
@@ -35,8 +37,10 @@ REPO = Path(__file__).resolve().parents[2]
 GALLERY = REPO / "docs" / "_static" / "gallery"
 STAMP_NAME = "stamp.json"
 DEFAULT_DPI = 100
-#: Images above this size are reported (the docs keep each image well under 300 KB).
-MAX_PNG_BYTES = 300_000
+#: An image above this size is drawn again 10 dpi smaller, down to MIN_DPI (the docs keep each
+#: committed image under 300 KB; tests/unit/test_gallery.py checks it).
+MAX_PNG_BYTES = 280_000
+MIN_DPI = 60
 
 log = logging.getLogger("render_gallery")
 
@@ -89,17 +93,21 @@ def render(number: int, resolution: str, folder: Path, dpi: int) -> dict:
     fd, tmp = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=".png", dir=folder)
     os.close(fd)
     try:
-        with png_dpi(dpi):
-            figure.plot(data, Path(tmp))
+        while True:
+            with png_dpi(dpi):
+                figure.plot(data, Path(tmp))
+            size = os.path.getsize(tmp)
+            if size <= MAX_PNG_BYTES or dpi <= MIN_DPI:
+                break
+            # Full-resolution curves compress less well: draw smaller rather than fail.
+            log.warning("figure %d: %d KB at %d dpi (above %d KB); drawing at %d dpi", number,
+                        size // 1000, dpi, MAX_PNG_BYTES // 1000, max(MIN_DPI, dpi - 10))
+            dpi = max(MIN_DPI, dpi - 10)
         os.chmod(tmp, 0o644)
         os.replace(tmp, target)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
-    size = target.stat().st_size
-    if size > MAX_PNG_BYTES:
-        log.warning("figure %d: %s is %d KB (above %d KB); lower --dpi", number, target.name,
-                    size // 1000, MAX_PNG_BYTES // 1000)
     metadata = data.metadata
     return {
         "png": target.name,

@@ -215,12 +215,18 @@ def test_gallery_rst_says_when_an_image_is_missing(tmp_path):
     assert "not rendered yet" in rst and ".. figure::" not in rst
 
 
-def test_render_script_writes_image_and_stamp(tmp_path):
-    """The render script on a cheap stand-in figure: PNG, stamp entry, other entries kept."""
+def load_render_script():
     spec = importlib.util.spec_from_file_location(
         "render_gallery", REPO / "docs" / "scripts" / "render_gallery.py")
     script = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(script)
+    return script
+
+
+def test_render_script_writes_image_and_stamp(tmp_path):
+    """The render script on a cheap figure (10, under a second at the CI resolution): PNG,
+    stamp entry, the other figures' entries kept, no temporary file left."""
+    script = load_render_script()
     (tmp_path / "stamp.json").write_text(json.dumps({"figures": {"7": {"png": "x"}}}))
     assert script.main(["--resolution", "ci", "--only", "10", "--output", str(tmp_path),
                         "--dpi", "60"]) == 0
@@ -229,3 +235,38 @@ def test_render_script_writes_image_and_stamp(tmp_path):
     assert stamp["10"]["resolution"] == "ci" and stamp["10"]["dpi"] == 60
     assert (tmp_path / "figure_10.png").stat().st_size > 1000
     assert not list(tmp_path.glob(".*"))  # no temporary file left behind
+
+
+def test_render_script_draws_a_too_large_image_smaller(tmp_path, monkeypatch):
+    script = load_render_script()
+    monkeypatch.setattr(script, "MAX_PNG_BYTES", 1000)  # every real figure is larger
+    assert script.main(["--resolution", "ci", "--only", "10", "--output", str(tmp_path),
+                        "--dpi", "70"]) == 0
+    assert json.loads((tmp_path / "stamp.json").read_text())["figures"]["10"]["dpi"] == 60
+
+
+def test_render_script_rejects_an_unknown_figure(tmp_path, capsys):
+    with pytest.raises(SystemExit):
+        load_render_script().main(["--only", "8", "--output", str(tmp_path)])
+    assert "no paper figure 8" in capsys.readouterr().err
+    assert not (tmp_path / "stamp.json").exists()
+
+
+def test_render_script_keeps_the_previous_image_when_a_figure_fails(tmp_path, monkeypatch):
+    """A figure whose computation fails: exit status 1, its old image and stamp entry kept,
+    the other figures still rendered."""
+    import railvib.figures as figures
+
+    def broken(resolution):
+        raise RuntimeError("broken on purpose")
+
+    monkeypatch.setitem(figures.FIGURES, 98, PaperFigure(98, "broken", broken,
+                                                        lambda data, target: None))
+    (tmp_path / "figure_98.png").write_bytes(b"old image")
+    old_stamp = {"figures": {"98": {"png": "figure_98.png", "resolution": "full"}}}
+    (tmp_path / "stamp.json").write_text(json.dumps(old_stamp))
+    assert load_render_script().main(["--resolution", "ci", "--only", "98", "--only", "10",
+                                      "--output", str(tmp_path), "--dpi", "60"]) == 1
+    stamp = json.loads((tmp_path / "stamp.json").read_text())["figures"]
+    assert stamp["98"] == old_stamp["figures"]["98"] and "10" in stamp
+    assert (tmp_path / "figure_98.png").read_bytes() == b"old image"

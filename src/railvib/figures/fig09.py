@@ -34,6 +34,7 @@ WHEEL_CURVES = {
 TRACKS = {"symmetric": "single-beam", "single": "two-rail"}
 
 _TESTS = "tests/paper/test_figure_09_statements.py::"
+_WHEEL_TESTS = "tests/unit/test_vehicle_figure9.py::"
 
 STATEMENTS = (
     Statement(
@@ -77,6 +78,23 @@ STATEMENTS = (
         "(the stiff-ground ones 5 % and 4 % lower), J_w = 600 above J_w = 927.",
         (_TESTS + "test_single_rail_crossings",)),
     Statement(
+        "In Figure 9(a), as expected, the results for the 10 DOF model are identical to those "
+        "for the unsprung mass above 10 Hz whereas at lower frequencies the effects of the "
+        "vehicle bouncing and pitching resonances can be seen.",
+        "agrees",
+        "Identical as a limit: the primary suspension still adds 1.4 dB at 10 Hz and 0.5 dB at "
+        "20 Hz, less than 0.1 dB from 50 Hz; below 10 Hz the sprung-mass resonances give "
+        "differences of 6 dB and more.",
+        (_WHEEL_TESTS + "test_10dof_equals_unsprung_above_10_hz",)),
+    Statement(
+        "For low frequencies up to 2 Hz the results are unaffected but in the frequency range "
+        "2 Hz to 10 Hz the receptances from the various models show differences",
+        "agrees",
+        "Nearly unaffected: the wheelset roll adds its quasi-static flexibility, up to 1.3 dB "
+        "at 2 Hz (0.2 dB at 0.5 Hz), small against the 5-10 dB differences between 2 and "
+        "10 Hz.",
+        (_WHEEL_TESTS + "test_low_frequencies_nearly_unaffected_by_roll",)),
+    Statement(
         "For frequencies above 10 Hz, the wheel receptance of the two 14 DOF models is 6 dB or "
         "8 dB higher than the 10 DOF model due to the added flexibility introduced by the roll "
         "motion of the wheelsets.",
@@ -84,7 +102,14 @@ STATEMENTS = (
         "From 20 Hz up within 0.5 dB of 6 and 8 dB (the rigid-wheelset limits 6.02 and "
         "8.11 dB); at 10 Hz itself the primary suspension still adds 1-2 dB (7.15 and "
         "9.79 dB).",
-        ("tests/unit/test_vehicle_figure9.py::test_14dof_is_6_or_8_db_above_10dof",)),
+        (_WHEEL_TESTS + "test_14dof_is_6_or_8_db_above_10dof",)),
+    Statement(
+        "As expected, the model with the lower roll moment of inertia has a 2 dB higher "
+        "receptance for all frequencies above 10 Hz.",
+        "agrees",
+        "J_w = 600 kg m^2 is 2.65 dB above J_w = 927 at 10 Hz, 2.31 dB at 20 Hz, and within "
+        "0.5 dB of 2 dB from 20 Hz up (the rigid-wheelset limit 2.09 dB).",
+        (_WHEEL_TESTS + "test_smaller_roll_inertia_is_2_db_higher",)),
 )
 
 

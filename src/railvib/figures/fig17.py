@@ -108,10 +108,10 @@ def plot(data: FigureData, target) -> None:
             ax.grid(True, which="both", alpha=0.3)
             ax.legend(fontsize=8)
     fig.suptitle("Figure 17: total ground vibration level, two-rail track + 14-DOF vehicle with "
-                 "non-symmetric unevenness minus the nominal fully correlated model\n(single "
-                 "beam, 10-DOF; 250 km/h, Ns = 8, four cars); auto-spectra of the nominal "
+                 "non-symmetric unevenness\nminus the nominal fully correlated model (single "
+                 "beam, 10-DOF); 250 km/h, Ns = 8, four cars;\nauto-spectra of the nominal "
                  "unevenness (substitute for the paper's Steventon data: ORE B176 low, "
-                 "k$^{-3}$ below 1 m)", fontsize=10)
+                 "k$^{-3}$ below 1 m)", fontsize=9)
     close(fig, target)
 
 
