@@ -167,8 +167,9 @@ def _figure_image_rst(number: int, figure, entry: dict | None, gallery: Path) ->
              f"({RESOLUTION_WORDS.get(resolution, resolution)}); railvib "
              f"{entry.get('railvib_version', '?')}, commit ``{commit}``{dirty}. "
              f"{caption_input}"]
-    if extrapolation:
-        lines[-1] += f" The {_rst_escape(str(extrapolation))}."
+    if extrapolation:  # the figure data's own note, e.g. "unevenness input extrapolated at ..."
+        note = _rst_escape(str(extrapolation).rstrip("."))
+        lines[-1] += f" {note[:1].upper()}{note[1:]}."
     return lines + [""]
 
 
@@ -176,10 +177,13 @@ def _statement_rows(figure) -> list[str]:
     rows = [".. list-table::", "   :header-rows: 1", "   :widths: 42 10 48", "",
             "   * - the paper says", "     - railvib", "     - our numbers (and the tests)"]
     for statement in figure.statements:
-        tests = ", ".join(f"``{node.rsplit('::', 1)[-1]}``" for node in statement.tests)
-        files = sorted({node.split("::", 1)[0] for node in statement.tests})
-        where = (f" Tested by {tests} in {', '.join(f'``{f}``' for f in files)}."
-                 if statement.tests else " No test checks this statement yet.")
+        by_file: dict[str, list[str]] = {}
+        for node in statement.tests:
+            path, name = node.split("::", 1)
+            by_file.setdefault(path, []).append(f"``{name}``")
+        where = ("; ".join(f"{', '.join(names)} in ``{path}``"
+                           for path, names in by_file.items()))
+        where = f" Tested by {where}." if where else " No test checks this statement yet."
         rows += [f"   * - \"{_rst_escape(statement.text)}\"",
                  f"     - **{statement.verdict}**",
                  f"     - {_rst_escape(statement.note)}{where}"]
