@@ -3,6 +3,7 @@
 Usage (from the repository root)::
 
     python docs/scripts/render_gallery.py [--resolution full|ci] [--only N ...] [--dpi 100]
+                                          [--timeout SECONDS]
 
 Each figure is computed by :mod:`railvib.figures` (the same code as ``railvib figures``), one
 after the other, and drawn to ``docs/_static/gallery/figure_NN.png`` at a small resolution for
@@ -22,10 +23,12 @@ with status 1, naming the figures that failed.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import datetime
 import json
 import logging
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -78,6 +81,30 @@ def write_json(path: Path, payload: dict) -> None:
         stream.write("\n")
     os.chmod(tmp, 0o644)  # mkstemp's files are private; the stamp is committed with the docs
     os.replace(tmp, path)
+
+
+class FigureTimeout(Exception):
+    """A figure took longer than ``--timeout``."""
+
+
+@contextlib.contextmanager
+def time_limit(seconds: float | None):
+    """Raise :class:`FigureTimeout` in the block after ``seconds`` (POSIX ``SIGALRM``; the
+    computation is interrupted when control next returns to Python)."""
+    if seconds is None or not hasattr(signal, "setitimer"):
+        yield
+        return
+
+    def expire(signum, frame):
+        raise FigureTimeout
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
 
 
 def render(number: int, resolution: str, folder: Path, dpi: int) -> dict:
@@ -138,6 +165,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help=f"dots per inch of the PNGs (default {DEFAULT_DPI})")
     parser.add_argument("--output", type=Path, default=GALLERY,
                         help="folder of the images and stamp (default docs/_static/gallery)")
+    parser.add_argument("--timeout", metavar="SECONDS", type=float, default=None,
+                        help="give up a figure that takes longer (its previous image is kept) "
+                             "and go on with the next; default: no limit")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
     numbers = sorted(FIGURES) if args.only is None else sorted(set(args.only))
@@ -147,6 +177,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                      f"{', '.join(str(n) for n in sorted(FIGURES))}")
     if args.dpi <= 0:
         parser.error(f"--dpi must be > 0 (got {args.dpi})")
+    if args.timeout is not None and not args.timeout > 0:
+        parser.error(f"--timeout must be > 0 seconds (got {args.timeout})")
 
     args.output.mkdir(parents=True, exist_ok=True)
     stamp = read_stamp(args.output)
@@ -155,7 +187,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     for number in numbers:
         log.info("figure %d at the %s resolution ...", number, args.resolution)
         try:
-            entry = render(number, args.resolution, args.output, args.dpi)
+            with time_limit(args.timeout):
+                entry = render(number, args.resolution, args.output, args.dpi)
+        except FigureTimeout:
+            log.error("figure %d gave up after %g s; its previous image (if any) is kept",
+                      number, args.timeout)
+            failed.append(number)
+            continue
         except Exception:  # one figure's failure must not lose the others
             log.exception("figure %d failed; its previous image (if any) is kept", number)
             failed.append(number)

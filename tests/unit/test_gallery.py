@@ -270,3 +270,20 @@ def test_render_script_keeps_the_previous_image_when_a_figure_fails(tmp_path, mo
     stamp = json.loads((tmp_path / "stamp.json").read_text())["figures"]
     assert stamp["98"] == old_stamp["figures"]["98"] and "10" in stamp
     assert (tmp_path / "figure_98.png").read_bytes() == b"old image"
+
+
+def test_render_script_gives_up_a_figure_after_the_timeout(tmp_path, monkeypatch):
+    import time
+
+    import railvib.figures as figures
+
+    def slow(resolution):
+        time.sleep(30)  # interrupted by the 0.2 s limit
+
+    monkeypatch.setitem(figures.FIGURES, 97, PaperFigure(97, "slow", slow,
+                                                        lambda data, target: None))
+    start = time.perf_counter()
+    assert load_render_script().main(["--resolution", "ci", "--only", "97", "--output",
+                                      str(tmp_path), "--timeout", "0.2"]) == 1
+    assert time.perf_counter() - start < 10.0
+    assert not list(tmp_path.glob("*.png"))
