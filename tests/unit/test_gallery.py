@@ -287,3 +287,49 @@ def test_render_script_gives_up_a_figure_after_the_timeout(tmp_path, monkeypatch
                                       str(tmp_path), "--timeout", "0.2"]) == 1
     assert time.perf_counter() - start < 10.0
     assert not list(tmp_path.glob("*.png"))
+
+
+# --- what every figure's plot shows -------------------------------------------------------
+
+BASELINES = REPO / "tests" / "regression" / "baselines"
+#: Figures driven by unevenness: their titles name the input (the paper's is not available).
+UNEVENNESS_DRIVEN = {10, 11, 12, 13, 14, 15, 16, 17}
+
+
+@pytest.mark.parametrize("number", sorted(FIGURES))
+def test_every_figure_draws_labelled_axes_from_its_ci_data(number, tmp_path, monkeypatch):
+    """Each figure drawn from its CI baseline data (no computation): a title naming the figure
+    (and, if unevenness drives it, the substitute input), every panel titled, both axes
+    labelled with a unit in brackets, levels in dB with their reference (or as a difference),
+    and a legend wherever a panel has more than one labelled curve."""
+    import matplotlib.pyplot as plt
+
+    from railvib.figures import FigureData
+    from railvib.figures.base import png_dpi
+
+    drawn = []
+    monkeypatch.setattr(plt, "close", lambda fig=None: drawn.append(fig))
+    data = FigureData.load(BASELINES / f"figure_{number:02d}_ci.npz")
+    with png_dpi(30):  # the drawing is checked, not the pixels
+        FIGURES[number].plot(data, tmp_path / "figure.png")
+    assert (tmp_path / "figure.png").stat().st_size > 0
+    (fig,) = drawn
+    try:
+        title = fig._suptitle.get_text() if fig._suptitle else ""
+        assert title.startswith(f"Figure {number}:"), title
+        if number in UNEVENNESS_DRIVEN:
+            assert "substitute" in title or "Steventon" in title, title
+        for ax in fig.axes:
+            where = f"figure {number}, panel {ax.get_title()!r}"
+            assert ax.get_title(), where
+            for label in (ax.get_xlabel(), ax.get_ylabel()):
+                assert "[" in label and label.endswith("]"), f"{where}: {label!r}"
+            ylabel = ax.get_ylabel()
+            if "dB" in ylabel:
+                assert "dB re " in ylabel or "difference" in ylabel.lower(), f"{where}: {ylabel!r}"
+            labelled = [line for line in ax.get_lines() if not line.get_label().startswith("_")]
+            if len(labelled) > 1:
+                assert ax.get_legend() is not None, where
+    finally:
+        monkeypatch.undo()  # the real plt.close again
+        plt.close(fig)
