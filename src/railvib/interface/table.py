@@ -34,6 +34,8 @@ import numpy as np
 from scipy import ndimage
 
 from .._version import __version__
+from ..cache import cache_directory
+from ..parallel import ordered_map
 from ..validation import check_positive
 from .base import InterfaceModel
 from .strips import StripInterface, check_kx_omega, toeplitz_symmetric
@@ -47,16 +49,6 @@ TABLE_FORMAT = 1
 
 #: ``w = 0+`` is evaluated at this fraction of ``w0`` (the damped static limit).
 _ZERO_PLUS = 1e-6
-
-
-def cache_directory() -> Path:
-    """Where tables are cached: ``$RAILVIB_CACHE_DIR`` or ``platformdirs.user_cache_dir``."""
-    configured = os.environ.get("RAILVIB_CACHE_DIR")
-    if configured:
-        return Path(configured)
-    import platformdirs
-
-    return Path(platformdirs.user_cache_dir("railvib"))
 
 
 def _log_cosh_2(z):
@@ -385,18 +377,23 @@ class StripTable(InterfaceModel):
         slowness = grid.column_slowness()
         rows = grid.row_frequencies
         columns = np.empty((grid.n_rows, grid.n_columns, interface.n_strips), dtype=complex)
-        iterator = range(grid.n_rows)
-        if progress:
-            from tqdm.auto import tqdm
 
-            iterator = tqdm(iterator, desc="strip table", unit="row")
-        for r in iterator:  # one frequency per row; all its kx nodes in one batch
+        def row(r):   # one frequency per row; all its kx nodes in one batch
             omega = rows[r] if r > 0 else _ZERO_PLUS * grid.omega_floor
             needed = grid.columns_needed(rows[r])
             kx = slowness[:needed] * (rows[r] + grid.omega_floor)
-            columns[r, :needed] = interface.line_flexibility(
-                kx, np.full(needed, omega), interface.separations)
-            columns[r, needed:] = columns[r, needed - 1]  # padding, never reached by queries
+            return interface.line_flexibility(kx, np.full(needed, omega),
+                                              interface.separations)
+
+        iterator = ordered_map(row, grid.n_rows)
+        if progress:
+            from tqdm.auto import tqdm
+
+            iterator = tqdm(iterator, total=grid.n_rows, desc="strip table", unit="row")
+        for r, values in enumerate(iterator):
+            needed = values.shape[0]
+            columns[r, :needed] = values
+            columns[r, needed:] = values[needed - 1]  # padding, never reached by queries
         return columns
 
     @staticmethod

@@ -1,0 +1,114 @@
+"""The disk cache of transfer banks and rail receptances (railvib.cache, System.passby)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import railvib
+from railvib import cache, interaction
+from railvib import passby as pb
+from railvib.plugins import ModelEntry, get_registry
+from railvib.testing.track_contract import MembraneStrips
+
+SETTINGS = dict(bands=(4.0, 8.0), nodes_per_band=2, points_per_octave=8)
+
+
+@pytest.fixture
+def cache_dir(tmp_path, monkeypatch):
+    monkeypatch.setenv("RAILVIB_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("RAILVIB_NO_CACHE", raising=False)
+    return tmp_path
+
+
+def test_cached_array_computes_once_and_reads_the_file_afterwards(cache_dir):
+    calls = []
+
+    def compute():
+        calls.append(1)
+        return np.arange(6.0).reshape(2, 3) * (1 + 2j)
+
+    first = cache.cached_array("probe", {"a": 1.0, "grid": np.linspace(0, 1, 5)}, compute)
+    second = cache.cached_array("probe", {"a": 1.0, "grid": np.linspace(0, 1, 5)}, compute)
+    np.testing.assert_array_equal(first, second)
+    assert len(calls) == 1 and len(list(cache_dir.glob("probe-*.npy"))) == 1
+
+
+def test_a_different_input_is_a_different_entry(cache_dir):
+    grid = np.linspace(0.0, 1.0, 5)
+    nudged = grid.copy()
+    nudged[-1] = np.nextafter(1.0, 2.0)      # one bit: the key is exact, not rounded
+    keys = {cache.cache_key("probe", {"grid": g}) for g in (grid, nudged)}
+    keys.add(cache.cache_key("other", {"grid": grid}))
+    assert len(keys) == 3
+
+
+def test_an_unreadable_file_is_recomputed_with_a_warning(cache_dir, caplog):
+    content = {"a": 2}
+    path = cache_dir / f"probe-{cache.cache_key('probe', content)}.npy"
+    path.write_bytes(b"not an array")
+    value = cache.cached_array("probe", content, lambda: np.ones(3))
+    np.testing.assert_array_equal(value, np.ones(3))
+    assert "unreadable" in caplog.text
+    np.testing.assert_array_equal(np.load(path), np.ones(3))   # replaced by a good entry
+
+
+def test_railvib_no_cache_switches_the_disk_off(cache_dir, monkeypatch):
+    monkeypatch.setenv("RAILVIB_NO_CACHE", "1")
+    cache.cached_array("probe", {"a": 3}, lambda: np.ones(2))
+    assert not list(cache_dir.iterdir())
+
+
+@pytest.fixture
+def membrane_interface():
+    """A cheap non-strip interface registered for the test only (so the system has no table)."""
+    registry = get_registry()
+    entry = ModelEntry("interface", "membrane-test",
+                       lambda soil, **params: MembraneStrips(**params), "tests")
+    registry.add(entry)
+    yield {"model": "membrane-test", "wave_speed": 110.0, "loss_factor": 0.1}
+    del registry._entries["interface"]["membrane-test"]
+
+
+def _membrane_system(interface, **run):
+    scenario = railvib.default_scenario().updated(
+        {"interface": interface, "vehicle": {"model": "10-dof", "n_vehicles": 2},
+         "run": dict({"receivers_y_m": [8.0]}, **run)})
+    return railvib.build(scenario)
+
+
+def test_a_new_system_of_the_same_scenario_reads_bank_and_receptances_from_disk(
+        cache_dir, membrane_interface, monkeypatch):
+    first = _membrane_system(membrane_interface).passby(**SETTINGS)
+    assert {p.name.split("-")[0] for p in cache_dir.glob("*.npy")} == {"transfer", "rail"}
+
+    def forbidden(*args, **kwargs):
+        raise AssertionError("recomputed although cached")
+
+    monkeypatch.setattr(pb, "transfer_bank", forbidden)
+    monkeypatch.setattr(interaction, "rail_receptance_matrix", forbidden)
+    second = _membrane_system(membrane_interface).passby(**SETTINGS)
+    np.testing.assert_array_equal(second.velocity_band_dynamic, first.velocity_band_dynamic)
+    np.testing.assert_array_equal(second.velocity_band_quasi_static,
+                                  first.velocity_band_quasi_static)
+    # another vehicle on the same track and ground reuses both as well
+    other = _membrane_system(membrane_interface).with_models(
+        vehicle={"model": "unsprung", "n_vehicles": 2}).passby(**SETTINGS)
+    assert not np.allclose(other.velocity_band_dynamic, first.velocity_band_dynamic,
+                       rtol=1e-3, atol=0.0)
+
+
+def test_another_speed_or_a_swapped_model_is_computed_afresh(cache_dir, membrane_interface):
+    _membrane_system(membrane_interface).passby(**SETTINGS)
+    files = set(cache_dir.glob("*.npy"))
+    _membrane_system(membrane_interface, speed_m_s=50.0).passby(**SETTINGS)
+    assert len(set(cache_dir.glob("*.npy")) - files) == 2
+    files = set(cache_dir.glob("*.npy"))
+    swapped = _membrane_system(membrane_interface)
+    swapped.track = railvib.build(railvib.default_scenario().updated(
+        {"track": {"model": "single-beam", "pad_stiffness": 1.0e9}})).track
+    stiff = swapped.passby(**SETTINGS)
+    reference = _membrane_system(membrane_interface).passby(**SETTINGS)
+    assert set(cache_dir.glob("*.npy")) == files        # nothing written for the swap
+    assert not np.allclose(stiff.velocity_band_dynamic, reference.velocity_band_dynamic,
+                       rtol=1e-3, atol=0.0)
