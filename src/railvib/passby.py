@@ -269,22 +269,29 @@ def transfer_bank(track, ground, frequencies, omega, speed, y, progress=None) ->
     """Receiver transfers on every receiving-frequency line, for reuse across vehicles and inputs.
 
     Depends on the track, the ground, the speed, the receivers and the grids only, so one bank
-    serves every vehicle model and unevenness input on the same track.
+    serves every vehicle model and unevenness input on the same track. The lines are
+    independent and run on :func:`railvib.parallel.ordered_map`'s worker processes.
 
     Returns
     -------
     ndarray of complex, shape (nf, 2 nw + 1, ny, Nr)
         :func:`receiver_transfer_on_line` at :func:`line_wavenumbers` of each frequency.
     """
+    from .parallel import ordered_map
+
     frequencies = np.asarray(frequencies, dtype=float)
     y = np.atleast_1d(np.asarray(y, dtype=float))
     bank = np.empty((frequencies.size, 2 * omega.size + 1, y.size, track.n_rails), dtype=complex)
-    iterator = range(frequencies.size)
+
+    def line(i):
+        return receiver_transfer_on_line(track, ground, frequencies[i],
+                                         line_wavenumbers(frequencies[i], omega, speed), y)
+
+    lines = ordered_map(line, frequencies.size)
     if progress is not None:
-        iterator = progress(iterator, total=frequencies.size, desc="ground transfer")
-    for i in iterator:
-        bank[i] = receiver_transfer_on_line(track, ground, frequencies[i],
-                                            line_wavenumbers(frequencies[i], omega, speed), y)
+        lines = progress(lines, total=frequencies.size, desc="ground transfer")
+    for i, value in enumerate(lines):
+        bank[i] = value
     return bank
 
 

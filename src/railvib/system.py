@@ -30,6 +30,15 @@ logger = logging.getLogger(__name__)
 #: Fraction of the ground's lowest wave speed above which a speed is "near critical".
 CRITICAL_SPEED_FRACTION = 0.7
 
+#: The kx rule of the rail receptances between the axles of a pass-by: 6 panels of 6 Gauss
+#: nodes per interval (the general default of :func:`railvib.moving.moving_receptance` is
+#: 8 x 8, accurate to ~1e-7). Against a 16 x 10 rule the largest error of any entry is 2e-6
+#: of the point receptance on the nominal soft-ground case and 1e-5 on the membrane test
+#: ground (16 axles, 1-280 Hz): far below the 1e-4 that would move a contact force by 1e-3 dB
+#: (tests/unit/test_system_passby_rule.py), at 1.8 times less work. Coarser rules (4 x 6)
+#: miss that budget on the membrane ground's sharper cut-on.
+PASSBY_RAIL_RULE = {"panels": 6, "nodes": 6}
+
 
 class TabulatedGround:
     """The ground of a system for the moving-frame kernels: a strip table with bounded tails.
@@ -139,6 +148,7 @@ class System:
     unevenness: Any = None
     _ground: Any = field(default=None, repr=False)
     _cache: dict = field(default_factory=dict, repr=False)
+    _built_models: tuple | None = field(default=None, repr=False)
 
     @property
     def speed(self) -> float:
@@ -326,8 +336,11 @@ class System:
         key = ("bank", speed, tuple(y), tuple(frequencies), tuple(omega))
         bank = self._cache.get(key)
         if bank is None:
-            bank = pb.transfer_bank(self.track, self.ground, frequencies, omega, speed, y,
-                                    progress)
+            bank = self._disk_cached(
+                "transfer-bank", {"speed": speed, "receivers": y, "frequencies": frequencies,
+                                  "omega": omega},
+                lambda: pb.transfer_bank(self.track, self.ground, frequencies, omega, speed, y,
+                                         progress))
             self._cache[key] = bank
         contact = self.contact_forces(omega / (2.0 * np.pi), speed,
                                       rail_receptance=self._rail_receptance(omega, speed))
@@ -345,16 +358,45 @@ class System:
 
     def _rail_receptance(self, omega, speed) -> np.ndarray:
         """Moving-frame rail receptances between the train's contacts (cached)."""
-        from .interaction import rail_receptance_matrix
-
         positions = np.asarray(self.train.axle_positions, dtype=float)
-        key = ("rail", speed, tuple(positions), tuple(np.asarray(omega)))
+        omega = np.asarray(omega, dtype=float)
+        key = ("rail", speed, tuple(positions), tuple(omega))
         value = self._cache.get(key)
         if value is None:
-            value = rail_receptance_matrix(self.track, self.ground, np.asarray(omega), speed,
-                                           positions)
+            value = self._disk_cached(
+                "rail-receptance", {"speed": speed, "positions": positions, "omega": omega,
+                                    "rule": PASSBY_RAIL_RULE},
+                lambda: _blockwise_rail_receptance(self.track, self.ground, omega, speed,
+                                                   positions))
             self._cache[key] = value
         return value
+
+    def _disk_cached(self, kind: str, content: dict, compute):
+        """``compute()`` through the disk cache, keyed by the ground and track as well.
+
+        Only while the soil, interface and track are the ones :func:`build` made from the
+        scenario's sections (the key holds those sections, the model classes and the ground
+        table's grid); a hand-assembled system or one whose models were swapped computes
+        afresh.
+        """
+        built = self._built_models
+        ground = self._ground
+        own_ground = ground is self.interface or (isinstance(ground, TabulatedGround)
+                                                  and ground.interface is self.interface)
+        if built is None or not own_ground or any(
+                a is not b for a, b in zip(built, (self.soil, self.interface, self.track))):
+            return compute()
+        from .cache import cached_array
+
+        models = {section: {"model": self.scenario.model_name(section),
+                            "parameters": self.scenario.model_parameters(section)}
+                  for section in ("ground", "interface", "track")}
+        classes = [f"{type(m).__module__}.{type(m).__qualname__}"
+                   for m in (self.soil, self.interface, self.track)]
+        grid = getattr(getattr(self._ground, "table", None), "grid", None)
+        content = dict(content, models=models, classes=classes,
+                       table=grid.to_dict() if grid is not None else None)
+        return cached_array(kind, content, compute)
 
     def with_models(self, **sections) -> "System":
         """A system for a changed vehicle or unevenness that shares this one's cached tables.
@@ -371,7 +413,26 @@ class System:
         other.soil, other.interface, other.track, other._ground = (
             self.soil, self.interface, self.track, self._ground)
         other._cache = self._cache
+        other._built_models = self._built_models
         return other
+
+
+def _blockwise_rail_receptance(track, ground, omega, speed, positions) -> np.ndarray:
+    """:func:`~railvib.interaction.rail_receptance_matrix` in blocks of frequencies spread
+    over the worker processes (:func:`railvib.parallel.ordered_map`)."""
+    from . import interaction
+    from .parallel import ordered_map, worker_count
+
+    # a few blocks per worker balance the load; each block is a whole number of the kernel's
+    # chunks of 16 frequencies
+    blocks = max(1, min(4 * worker_count(), int(np.ceil(omega.size / 16))))
+    edges = np.linspace(0, omega.size, blocks + 1).round().astype(int)
+
+    def block(i):
+        return interaction.rail_receptance_matrix(track, ground, omega[edges[i]:edges[i + 1]],
+                                                  speed, positions, **PASSBY_RAIL_RULE)
+
+    return np.concatenate(list(ordered_map(block, blocks)), axis=0)
 
 
 def _extrapolation_note(unevenness, wavenumber, speed) -> str | None:
@@ -431,6 +492,7 @@ def build(scenario=None) -> System:
     if scenario.model_name("unevenness") is not None:
         system.unevenness = _create("unevenness", scenario)
     check_speed(system.speed, soil)
+    system._built_models = (system.soil, system.interface, system.track)
     return system
 
 

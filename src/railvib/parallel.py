@@ -1,0 +1,94 @@
+"""Independent pieces of work spread over the machine's cores.
+
+The long loops of a pass-by (one receiving-frequency line of the transfer bank, one block of
+excitation frequencies of the rail receptances, one row of a strip table) are independent and
+each is already vectorised inside, so the only parallelism left is across them. They run in
+forked worker processes, which inherit the models and the ground table without copying or
+pickling them; only the small results travel back.
+
+``RAILVIB_WORKERS`` sets the number of processes (``1``: everything in this process); the
+default is the number of cores this process may use, at most :data:`MAX_DEFAULT_WORKERS`.
+Where ``fork`` is not available (Windows, or macOS where it is unsafe) the work runs serially.
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing
+import os
+import sys
+from typing import Callable, Iterator
+
+logger = logging.getLogger(__name__)
+
+__all__ = ["worker_count", "ordered_map"]
+
+#: Upper bound of the default worker count (the pieces are memory-bandwidth heavy).
+MAX_DEFAULT_WORKERS = 4
+
+_task: Callable | None = None      # the function the forked workers call (inherited by fork)
+
+
+def worker_count() -> int:
+    """Worker processes to use: ``$RAILVIB_WORKERS`` or the usable cores (at most 4)."""
+    configured = os.environ.get("RAILVIB_WORKERS", "").strip()
+    if configured:
+        try:
+            value = int(configured)
+        except ValueError:
+            raise ValueError(f"RAILVIB_WORKERS must be a positive integer (got "
+                             f"{configured!r})") from None
+        if value < 1:
+            raise ValueError(f"RAILVIB_WORKERS must be a positive integer (got {value})")
+        return value
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:      # not on Linux
+        cores = os.cpu_count() or 1
+    return max(1, min(cores, MAX_DEFAULT_WORKERS))
+
+
+def _fork_available() -> bool:
+    return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
+
+
+def _call(index: int):
+    return index, _task(index)
+
+
+def ordered_map(task: Callable[[int], object], count: int, *, workers: int | None = None
+                ) -> Iterator[object]:
+    """``task(0), task(1), ..., task(count - 1)`` in order, computed by worker processes.
+
+    Parameters
+    ----------
+    task : callable
+        ``task(index)``; must not rely on changing shared state (each worker has its own
+        copy of the parent's memory).
+    count : int
+        Number of pieces.
+    workers : int, optional
+        Default :func:`worker_count`; with one worker, one piece or no ``fork``, the pieces
+        run in this process.
+
+    Yields
+    ------
+    The results, in index order (as they become available, for progress bars).
+    """
+    global _task
+    workers = worker_count() if workers is None else int(workers)
+    workers = min(workers, count)
+    if workers <= 1 or not _fork_available() or _task is not None:
+        # (a task already running means we are inside a worker or a nested map: stay serial)
+        for index in range(count):
+            yield task(index)
+        return
+    _task = task
+    try:
+        context = multiprocessing.get_context("fork")
+        with context.Pool(workers) as pool:
+            logger.debug("running %d pieces on %d worker processes", count, workers)
+            for _, result in pool.imap(_call, range(count)):
+                yield result
+    finally:
+        _task = None
