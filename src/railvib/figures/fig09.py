@@ -217,8 +217,10 @@ def plot(data, target) -> None:
                     level = np.interp(np.log(crossing), np.log(f), a[f"{name}_db"])
                     magnitude.plot(crossing, level, "o", mfc="none", color="C3", ms=6)
                     lines.append(f"{label.split(', ', 1)[1]}, {ground}: {crossing:.0f} Hz")
+        # On a white box: in (c) the list reaches up to the stiff ground's track curve.
         magnitude.text(0.02, 0.03, "\n".join(lines), transform=magnitude.transAxes, fontsize=7,
-                       color="C3", va="bottom")
+                       color="C3", va="bottom",
+                       bbox=dict(facecolor="white", alpha=0.85, edgecolor="none", pad=1.5))
         letters = "ab" if loading == "symmetric" else "cd"
         magnitude.set_title(f"({letters[0]}) magnitude, {titles[loading]}", fontsize=10)
         phase.set_title(f"({letters[1]}) phase, {titles[loading]}", fontsize=10)
