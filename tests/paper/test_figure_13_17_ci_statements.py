@@ -32,6 +32,18 @@ def figure(number):
     return bands, data.arrays
 
 
+def test_figure_13_grounds_similar_below_4_hz():
+    """"Below 4 Hz, where the quasi-static response is significant, the response is similar
+    for the two ground types." -- "similar" read as within 3 dB (a factor 2 in mean square)
+    in the bands below 4 Hz (2-3.15 Hz in the CI data), both distances; above, the soft
+    ground's excess grows to 10-20 dB."""
+    bands, a = figure(13)
+    total = a["level_total_db"]  # [ground, band, receiver]
+    difference = total[SOFT] - total[STIFF]
+    assert np.all(np.abs(difference[bands < 4.0]) <= 3.0), difference[bands < 4.0]
+    assert difference[(bands > 6.0) & (bands < 40.0)].max() > 10.0
+
+
 def test_figure_13_soft_ground_lower_at_high_frequency():
     """"At higher frequency, above 50 Hz for 8 m and 35 Hz for 16 m, the soft ground shows
     lower vibration levels due to a greater influence of damping" -- in every band above

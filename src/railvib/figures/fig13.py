@@ -24,10 +24,12 @@ STATEMENTS = (
         "agrees",
         "The dynamic part carries more than half of every band's mean square above 4 Hz and "
         "more than 90 % from 8 Hz up; the quasi-static part is within 3 dB of the total in a "
-        "band below 4 Hz, both grounds and distances (slow tests, 1-250 Hz). 'Similar for the "
-        "two grounds' below 4 Hz is not tested.",
+        "band below 4 Hz, both grounds and distances (slow tests, 1-250 Hz). Below 4 Hz the two "
+        "grounds are within 3 dB of each other in the CI data (2-3.15 Hz bands; the stiff "
+        "ground up to 2.9 dB higher at 8 m, within 0.2 dB at 16 m).",
         (_SLOW + "test_dynamic_part_dominates_above_4_hz",
-         _SLOW + "test_quasi_static_matters_below_4_hz")),
+         _SLOW + "test_quasi_static_matters_below_4_hz",
+         _CI + "test_figure_13_grounds_similar_below_4_hz")),
     Statement(
         "Above 6 Hz the soft ground shows higher vibration levels (up to 20 dB at 16 Hz, close "
         "to the cut-on frequency of the soft ground, see Figure 7).",
