@@ -30,7 +30,7 @@ from ._version import __version__
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["cache_directory", "cache_key", "cached_array"]
+__all__ = ["cache_directory", "cache_key", "cached_array", "cache_entries", "clear_cache"]
 
 #: Format version of the cached array files (part of every key).
 CACHE_FORMAT = 1
@@ -129,3 +129,30 @@ def cached_array(kind: str, content: dict, compute: Callable[[], np.ndarray]) ->
     except OSError as exc:       # a read-only or full disk costs the cache, not the result
         logger.warning("cache: could not write %s (%s)", path, exc)
     return value
+
+
+#: File name patterns of railvib's cache entries (strip tables and cached arrays).
+_ENTRY_PATTERNS = ("strip-table-*.npz", "transfer-bank-*.npy", "rail-receptance-*.npy")
+
+
+def cache_entries() -> list[Path]:
+    """railvib's files in :func:`cache_directory` (other files there are left alone)."""
+    folder = cache_directory()
+    if not folder.is_dir():
+        return []
+    return sorted({path for pattern in _ENTRY_PATTERNS for path in folder.glob(pattern)})
+
+
+def clear_cache() -> tuple[int, int]:
+    """Delete railvib's cache entries; returns (files deleted, bytes freed)."""
+    count = freed = 0
+    for path in cache_entries():
+        try:
+            size = path.stat().st_size
+            path.unlink()
+        except FileNotFoundError:      # removed meanwhile by another process
+            continue
+        count, freed = count + 1, freed + size
+    logger.info("cache: deleted %d files (%.1f MB) from %s", count, freed / 1e6,
+                cache_directory())
+    return count, freed

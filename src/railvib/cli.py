@@ -598,6 +598,36 @@ def _run_figures(args: argparse.Namespace) -> int:
     return 0
 
 
+# --- railvib cache ---------------------------------------------------------------------------
+
+
+def _add_cache_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--clear", action="store_true",
+                        help="delete the cached strip tables, transfer banks and rail "
+                             "receptances (they are rebuilt when needed)")
+
+
+def _run_cache(args: argparse.Namespace) -> int:
+    from .cache import cache_directory, cache_entries, clear_cache
+
+    folder = cache_directory()
+    if args.clear:
+        count, freed = clear_cache()
+        print(f"Deleted {count} files ({freed / 1e6:.1f} MB) from {folder}")
+        return 0
+    entries = cache_entries()
+    kinds: dict[str, list[int]] = {}
+    for path in entries:
+        kind = path.name.rsplit("-", 1)[0]
+        kinds.setdefault(kind, []).append(path.stat().st_size)
+    print(f"railvib cache: {folder} (set RAILVIB_CACHE_DIR to move it, RAILVIB_NO_CACHE=1 to "
+          f"switch the cached arrays off)")
+    rows = [(kind, len(sizes), f"{sum(sizes) / 1e6:.1f}") for kind, sizes in sorted(kinds.items())]
+    rows.append(("total", len(entries), f"{sum(sum(v) for v in kinds.values()) / 1e6:.1f}"))
+    print(format_table(("KIND", "FILES", "MB"), rows))
+    return 0
+
+
 # --- the parser -------------------------------------------------------------------------------
 
 
@@ -618,6 +648,9 @@ SUBCOMMANDS: tuple[Subcommand, ...] = (
                _add_figures_arguments, _run_figures),
     Subcommand("plugins", "list every registered model of every kind with its origin",
                _add_plugins_arguments, _run_plugins),
+    Subcommand("cache", "show (or --clear) the disk cache of strip tables, transfer banks and "
+                        "rail receptances",
+               _add_cache_arguments, _run_cache),
 )
 
 

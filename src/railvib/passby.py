@@ -36,6 +36,9 @@ from .validation import as_finite_array, check_integer, check_positive
 
 logger = logging.getLogger(__name__)
 
+#: Below this many (line, wavenumber) points a transfer bank is computed in this process.
+_PARALLEL_MIN_POINTS = 20_000
+
 
 class BandQuadrature:
     """Gauss-Legendre nodes in ``log f`` inside every one-third-octave band.
@@ -287,7 +290,9 @@ def transfer_bank(track, ground, frequencies, omega, speed, y, progress=None) ->
         return receiver_transfer_on_line(track, ground, frequencies[i],
                                          line_wavenumbers(frequencies[i], omega, speed), y)
 
-    lines = ordered_map(line, frequencies.size)
+    # forking workers costs ~0.1 s: worth it only for banks of more than a few lines' work
+    small = frequencies.size * (2 * omega.size + 1) < _PARALLEL_MIN_POINTS
+    lines = ordered_map(line, frequencies.size, workers=1 if small else None)
     if progress is not None:
         lines = progress(lines, total=frequencies.size, desc="ground transfer")
     for i, value in enumerate(lines):

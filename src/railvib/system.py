@@ -432,7 +432,8 @@ def _blockwise_rail_receptance(track, ground, omega, speed, positions) -> np.nda
         return interaction.rail_receptance_matrix(track, ground, omega[edges[i]:edges[i + 1]],
                                                   speed, positions, **PASSBY_RAIL_RULE)
 
-    return np.concatenate(list(ordered_map(block, blocks)), axis=0)
+    workers = 1 if blocks == 1 else None
+    return np.concatenate(list(ordered_map(block, blocks, workers=workers)), axis=0)
 
 
 def _extrapolation_note(unevenness, wavenumber, speed) -> str | None:

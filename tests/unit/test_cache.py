@@ -112,3 +112,17 @@ def test_another_speed_or_a_swapped_model_is_computed_afresh(cache_dir, membrane
     assert set(cache_dir.glob("*.npy")) == files        # nothing written for the swap
     assert not np.allclose(stiff.velocity_band_dynamic, reference.velocity_band_dynamic,
                        rtol=1e-3, atol=0.0)
+
+
+def test_cache_command_lists_and_clears_only_railvib_files(cache_dir, capsys):
+    from railvib.cli import main
+
+    cache.cached_array("transfer-bank", {"a": 1}, lambda: np.zeros(1000))
+    (cache_dir / "strip-table-0123.npz").write_bytes(b"x" * 10)
+    (cache_dir / "notes.txt").write_text("not ours")
+    assert main(["cache"]) == 0
+    listing = capsys.readouterr().out
+    assert str(cache_dir) in listing and "transfer-bank" in listing and "strip-table" in listing
+    assert main(["cache", "--clear"]) == 0
+    assert "Deleted 2 files" in capsys.readouterr().out
+    assert [p.name for p in cache_dir.iterdir()] == ["notes.txt"]

@@ -59,6 +59,7 @@ def test_transfer_bank_is_the_same_on_one_and_on_two_workers(monkeypatch):
     ground = MembraneStrips(wave_speed=110.0, loss_factor=0.1)
     omega, _ = pb.excitation_grid(4.0, 8.0, system.speed, 110.0, 8)
     frequencies = np.array([4.0, 5.5, 7.0])
+    monkeypatch.setattr(pb, "_PARALLEL_MIN_POINTS", 0)     # parallel even for this small bank
     banks = []
     for workers in ("1", "2"):
         monkeypatch.setenv("RAILVIB_WORKERS", workers)
