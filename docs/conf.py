@@ -230,38 +230,6 @@ def _insert_reproduced_figures(app, docname, source):
         source[0] = source[0].replace(FIGURES_MARKER, reproduced_figures_rst())
 
 
-# --- API pages of modules still being written ------------------------------------------------
-# api.rst documents these modules once their files exist (a module that exists but fails to
-# import is still documented, so that autodoc reports the failure).
-
-API_LATER_MODULES = (
-    ("Moving frame", "railvib.moving"),
-    ("Wheel/rail interaction", "railvib.interaction"),
-    ("Pass-by", "railvib.passby"),
-    ("Plotting", "railvib.plotting"),
-)
-API_MARKER = ".. api-later-modules::"
-
-
-def _module_file_exists(module: str) -> bool:
-    import importlib.util
-
-    try:
-        return importlib.util.find_spec(module) is not None
-    except ModuleNotFoundError:
-        return False
-
-
-def _insert_later_modules(app, docname, source):
-    if docname != "api" or API_MARKER not in source[0]:
-        return
-    blocks = []
-    for title, module in API_LATER_MODULES:
-        if _module_file_exists(module):
-            blocks.append(f"{title}\n{'-' * len(title)}\n\n.. automodule:: {module}\n")
-    source[0] = source[0].replace(API_MARKER, "\n".join(blocks))
-
-
 # --- docstrings ---------------------------------------------------------------------------
 # The model-kind interfaces state their contract under a "Contract" heading, which is not a
 # numpydoc section: numpydoc would drop it with a warning. Turn such headings into rubrics
@@ -285,7 +253,6 @@ def _custom_sections_as_rubrics(app, what, name, obj, options, lines):
 def setup(app):
     app.connect("source-read", _insert_folder_toctree)
     app.connect("source-read", _insert_reproduced_figures)
-    app.connect("source-read", _insert_later_modules)
     # Before numpydoc (which listens to the same event at the default priority, 500).
     app.connect("autodoc-process-docstring", _custom_sections_as_rubrics, priority=100)
     return {"parallel_read_safe": True}

@@ -66,3 +66,29 @@ def test_negative_frequency_term_takes_the_conjugate_cross_spectrum(seed, phase)
     both = dynamic_energy_density(sp, np.conj(sp), pin, w, 50.0)
     plus_only = dynamic_energy_density(sp, 0 * sp, pin, w, 50.0)
     np.testing.assert_allclose(both, 2 * plus_only, rtol=1e-12)
+
+
+@given(seeds, st.integers(min_value=1, max_value=8), st.floats(min_value=10.0, max_value=120.0),
+       st.floats(min_value=0.5, max_value=200.0))
+def test_wheelsets_delayed_copies_give_the_train_geometry_filter(seed, n_axles, speed, f_hz):
+    """If every wheelset carried the same force, delayed by the time the train takes to bring
+    it to the leading one's position (``P_l(w) = P(w) exp(i w a_l / v)``), the fixed-point
+    spectrum is the single wheelset's times ``A(f) = sum_l exp(i 2 pi f a_l / v)``: the axle
+    phase ``exp(-i xi a_l)`` with ``xi = (w - 2 pi f) / v`` and the force delay combine to a
+    factor of the *receiving* frequency only. This is the train's geometry filter behind the
+    band-to-band swings of pass-by spectra (wheelbase notches at ``v (2 n + 1) / (2 a)``)."""
+    from railvib.passby import unit_unevenness_spectra
+
+    rng = np.random.default_rng(seed)
+    nw, ny, nr = 6, 2, 2
+    omega = rng.uniform(1.0, 2000.0, nw)
+    xi = (omega - 2 * np.pi * f_hz) / speed
+    axles = -np.sort(rng.uniform(0.0, 100.0, n_axles))
+    transfer = rng.normal(size=(nw, ny, nr)) + 1j * rng.normal(size=(nw, ny, nr))
+    single = rng.normal(size=(nw, 1, 1, nr)) + 1j * rng.normal(size=(nw, 1, 1, nr))
+    delayed = single * np.exp(1j * omega[:, None] * axles[None, :] / speed)[:, None, :, None]
+    train = unit_unevenness_spectra(transfer, xi, axles, delayed, speed)
+    one = unit_unevenness_spectra(transfer, xi, np.zeros(1), single, speed)
+    geometry = np.sum(np.exp(1j * 2 * np.pi * f_hz * axles / speed))
+    np.testing.assert_allclose(train, geometry * one, rtol=1e-9,
+                               atol=1e-12 * np.abs(one).max() * n_axles)
