@@ -1,17 +1,28 @@
 """Benchmarks of the whole chain: the nominal and the heaviest pass-by, Figure 7, receptances.
 
-``cold``: a new system with an empty strip-table cache (the table is built); ``warm``: a new
-system whose table comes from the disk cache (everything else is computed); ``hot``: the same
-system again (its ground transfers and rail receptances are reused). Peak resident memory of
-the process is recorded in ``extra_info``.
+The cases are the paper's example scenarios (:func:`railvib.scenario.example_scenarios`):
+``nominal`` is ``nominal-soft`` (single beam, Ns = 8, 10-DOF, four cars, receivers at 8 m and
+16 m); ``heaviest`` is ``two-rail-partial-jw600-soft`` (two-rail track, Ns = 8, 14-DOF,
+partially correlated unevenness; issue 5 section 4; J_w = 927 costs the same).
+
+``cold``: a new system with an empty cache (the strip table is built); ``warm``: a new system
+in the same ``RAILVIB_CACHE_DIR`` as an earlier run (a second run: whatever railvib caches on
+disk is read back); ``table-warm``: a new system whose cache folder holds only the strip
+table of the earlier run (so everything but the table is computed); ``hot``: the same system
+again (its ground transfers and rail receptances are reused). Peak resident memory of the
+process (since it started) and of the timed run alone (Linux) are recorded in ``extra_info``.
 
 Run with ``python -m pytest benchmarks/bench_passby.py --benchmark-autosave``. With
-``--benchmark-disable`` (CI) the problems shrink to a few bands so that they stay plain checks.
+``--benchmark-disable`` (CI) the problems shrink to a few bands so that they stay plain
+checks, and the warm, table-warm and hot benchmarks share one cache folder (their untimed
+first runs then build the strip table once, not once each).
 """
 
 from __future__ import annotations
 
 import resource
+import shutil
+import sys
 
 import numpy as np
 import pytest
@@ -19,17 +30,13 @@ import pytest
 import railvib
 from railvib.figures import FIGURES
 
-HEAVIEST = {"track": {"model": "two-rail"}, "vehicle": {"model": "14-dof", "n_vehicles": 4},
-            "unevenness": {"model": "nominal", "correlation": "partial"}}
+#: The benchmarked cases: example scenario of each.
+SCENARIOS = {"nominal": "nominal-soft", "heaviest": "two-rail-partial-jw600-soft"}
+CASES = pytest.mark.parametrize("case", list(SCENARIOS))
 
 
-def _scenario(heaviest: bool):
-    scenario = railvib.default_scenario()
-    if heaviest:
-        changes = dict(HEAVIEST)
-        changes["track"] = {"model": "two-rail", **scenario.model_parameters("track")}
-        scenario = scenario.updated(changes)
-    return scenario
+def _scenario(case: str):
+    return railvib.load_scenario(SCENARIOS[case])
 
 
 def _settings(benchmark) -> dict:
@@ -42,42 +49,114 @@ def _peak_memory_mib() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
+def _reset_peak_memory() -> bool:
+    """Reset the process's peak resident memory (Linux ``/proc/self/clear_refs``)."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        with open("/proc/self/clear_refs", "w") as handle:
+            handle.write("5")
+    except OSError:
+        return False
+    return True
+
+
+def _peak_memory_since_reset_mib() -> float | None:
+    try:
+        with open("/proc/self/status") as handle:
+            for line in handle:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return None
+
+
+def _timed(benchmark, function, *args, **kwargs):
+    """``function(*args, **kwargs)`` timed once, with the memory peaks in ``extra_info``."""
+    reset = _reset_peak_memory()
+    result = benchmark.pedantic(function, args, kwargs, rounds=1, iterations=1)
+    benchmark.extra_info["peak_memory_mib"] = _peak_memory_mib()
+    if reset:
+        benchmark.extra_info["peak_memory_this_run_mib"] = _peak_memory_since_reset_mib()
+    # forked workers (railvib.parallel): the largest one so far, shared pages included
+    benchmark.extra_info["peak_worker_memory_mib"] = (
+        resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0)
+    return result
+
+
 @pytest.fixture
 def empty_cache(tmp_path, monkeypatch):
     monkeypatch.setenv("RAILVIB_CACHE_DIR", str(tmp_path / "cache"))
 
 
-def _passby(heaviest, settings):
-    system = railvib.build(_scenario(heaviest))
+@pytest.fixture(scope="module")
+def shared_cache_dir(tmp_path_factory):
+    return tmp_path_factory.mktemp("shared-cache")
+
+
+@pytest.fixture
+def warm_cache(shared_cache_dir, monkeypatch):
+    """The module's shared cache folder (what an earlier run left there is reused)."""
+    monkeypatch.setenv("RAILVIB_CACHE_DIR", str(shared_cache_dir))
+    return shared_cache_dir
+
+
+def _passby(case, settings):
+    system = railvib.build(_scenario(case))
     return system, system.passby(**settings)
 
 
-@pytest.mark.parametrize("heaviest", [False, True], ids=["nominal", "heaviest"])
-def test_passby_cold(benchmark, empty_cache, heaviest):
-    """Nominal (single beam, Ns = 8, 10-DOF, 4 cars, 2 receivers, 1-250 Hz) and heaviest
-    (two-rail, Ns = 8, 14-DOF, partially correlated) pass-by, strip table built."""
-    system, result = benchmark.pedantic(_passby, (heaviest, _settings(benchmark)), rounds=1,
-                                        iterations=1)
-    benchmark.extra_info["peak_memory_mib"] = _peak_memory_mib()
+def test_heaviest_is_the_issue_case():
+    """The heaviest scenario is what issue 5 names: two rails, Ns = 8, 14-DOF, partial."""
+    scenario = _scenario("heaviest")
+    assert scenario.model_name("track") == "two-rail"
+    assert scenario.model_parameters("interface")["n_strips"] == 8
+    assert scenario.model_name("vehicle") == "14-dof"
+    assert scenario.model_parameters("unevenness")["correlation"] == "partial"
+    nominal = _scenario("nominal")
+    assert (nominal.model_name("track"), nominal.model_name("vehicle")) == ("single-beam",
+                                                                             "10-dof")
+
+
+@CASES
+def test_passby_cold(benchmark, empty_cache, case):
+    """Nominal and heaviest pass-by (4 cars, 2 receivers, 1-250 Hz), strip table built."""
+    system, result = _timed(benchmark, _passby, case, _settings(benchmark))
     assert np.all(np.isfinite(result.level_total_db))
 
 
-@pytest.mark.parametrize("heaviest", [False, True], ids=["nominal", "heaviest"])
-def test_passby_warm(benchmark, empty_cache, heaviest):
-    """The same with the strip table already in the disk cache (a second run)."""
+@CASES
+def test_passby_warm(benchmark, warm_cache, case):
+    """The same as a second run: a new system, the cache folder of an earlier run."""
     settings = _settings(benchmark)
-    _passby(heaviest, settings)
-    system, result = benchmark.pedantic(_passby, (heaviest, settings), rounds=1, iterations=1)
-    benchmark.extra_info["peak_memory_mib"] = _peak_memory_mib()
+    _passby(case, settings)
+    system, result = _timed(benchmark, _passby, case, settings)
     assert np.all(np.isfinite(result.level_total_db))
 
 
-def test_passby_hot_other_vehicle(benchmark, empty_cache):
+@CASES
+def test_passby_table_warm(benchmark, warm_cache, tmp_path, monkeypatch, case):
+    """The same with only the strip table cached: the cost of everything but the table."""
+    settings = _settings(benchmark)
+    _passby(case, settings)
+    tables = sorted(warm_cache.glob("strip-table-*.npz"))
+    assert tables, "the first run left no strip table in the cache"
+    only_tables = tmp_path / "tables-only"
+    only_tables.mkdir()
+    for table in tables:
+        shutil.copy2(table, only_tables / table.name)
+    monkeypatch.setenv("RAILVIB_CACHE_DIR", str(only_tables))
+    system, result = _timed(benchmark, _passby, case, settings)
+    assert np.all(np.isfinite(result.level_total_db))
+
+
+def test_passby_hot_other_vehicle(benchmark, warm_cache):
     """Unsprung instead of 10-DOF on a system that has computed the nominal pass-by."""
     settings = _settings(benchmark)
-    system, _ = _passby(False, settings)
+    system, _ = _passby("nominal", settings)
     other = system.with_models(vehicle={"model": "unsprung", "n_vehicles": 4})
-    result = benchmark.pedantic(other.passby, kwargs=settings, rounds=1, iterations=1)
+    result = _timed(benchmark, other.passby, **settings)
     assert np.all(np.isfinite(result.level_dynamic_db))
 
 
@@ -90,12 +169,13 @@ def test_figure_7_data(benchmark):
 
 @pytest.mark.parametrize("state", ["cold", "warm"])
 def test_two_rail_receptance_100_frequencies_soft_ground(benchmark, tmp_path, monkeypatch,
-                                                         state):
+                                                         shared_cache_dir, state):
     """Moving-frame point receptance, two-rail track, Ns = 8, soft ground, 100 frequencies."""
-    monkeypatch.setenv("RAILVIB_CACHE_DIR", str(tmp_path / "cache"))
+    folder = shared_cache_dir if state == "warm" else tmp_path / "cache"
+    monkeypatch.setenv("RAILVIB_CACHE_DIR", str(folder))
     n = 10 if benchmark.disabled else 100
     f = np.geomspace(1.0, 250.0, n)
-    scenario = _scenario(True)
+    scenario = _scenario("heaviest")
     if state == "warm":
         railvib.build(scenario).ensure_table(2 * np.pi * f.max(), 250 / 3.6)
 
