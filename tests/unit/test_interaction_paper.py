@@ -103,7 +103,8 @@ def test_trailing_wheelset_above_leading_between_2_5_and_8_hz(ground):
     2.5 Hz to 6.3 Hz, and the two curves meet at 8 Hz, i.e. the first band from 2.5 Hz up
     where the trailing wheelset is not higher is the 8 Hz or the 10 Hz band. (The sign in the
     8 Hz band itself, 7.1-8.9 Hz, is not fixed by the statement: the curves cross inside it;
-    we get -0.04 dB on the soft ground and +0.1 dB on the spring bed.)
+    we get -0.04 dB on the soft ground, +0.13 dB on the stiff one and +0.1 dB on the spring
+    bed, and +0.06 dB on the soft ground at the 2 intervals per band of Figure 12's CI data.)
     """
     bands = band_levels(ground, "10-dof", LOW, "full")
     difference = bands.level_db[:, 1] - bands.level_db[:, 0]
@@ -138,7 +139,8 @@ def test_fully_correlated_two_rail_model_is_the_nominal_model(ground):
     "uncorrelated force PSD is (|P_s|^2 + |P_a|^2)/2, never more than 3 dB below the fully "
     "correlated |P_s|^2 (test_two_rail_force_psd_splits_into_symmetric_and_antisymmetric_"
     "parts). We get +2.7 dB at 3.15 Hz and at most -2.6 dB (6.3 Hz) in 3-12 Hz (J_w = 927, "
-    "spring bed, where below ~12 Hz the force does not depend on the track). The wheelset "
+    "spring bed, where below ~12 Hz the force does not depend on the track; the soft and "
+    "stiff grounds are within 0.05 dB of these numbers). The wheelset "
     "roll on the primary springs of a bogie that does not roll even raises the force below "
     "3 Hz (+9 to +17 dB)."))
 def test_uncorrelated_unevenness_lowers_the_force_by_up_to_8_db_at_3_hz(ground):
