@@ -1,7 +1,7 @@
 """The paper's statements about the pass-by (Figures 13-15 and 17), each quoted.
 
-These need the full band range at a resolution that resolves the axle-spacing interference,
-so they are slow (minutes): run with ``pytest -m slow tests/paper``. The exact identities behind
+These need the full band range at a resolution that resolves the train's geometry filter
+(docs/theory/passby.rst), so they are slow (minutes; seconds with a warm disk cache): run with ``pytest -m slow tests/paper``. The exact identities behind
 them (3 dB on the centreline, correlated + anticorrelated = 2 x uncorrelated, ...) are fast
 unit and property tests (tests/unit/test_passby_*.py, tests/properties/).
 Statements our model does not reproduce are ``xfail(strict=True)`` with our numbers.
@@ -16,9 +16,9 @@ from railvib.figures import common
 
 pytestmark = pytest.mark.slow
 
-RESOLUTION = "statements"
-common.PASSBY_RESOLUTION.setdefault(
-    RESOLUTION, dict(bands=(1.0, 250.0), nodes_per_band=4, points_per_octave=24))
+# The figures' full resolution: the pass-bys are those of the gallery's figures, so after
+# `railvib figures` (or the slow full-resolution regressions) they come from the disk cache.
+RESOLUTION = "full"
 
 
 def _result(ground, **case):

@@ -1,4 +1,4 @@
-"""Figure 9 at the reduced CI resolution against its committed baseline."""
+"""Figure 9 against its committed baselines (CI resolution; full resolution in the slow suite)."""
 
 import pytest
 
@@ -6,7 +6,7 @@ from .conftest import compare_with_baseline
 
 
 @pytest.mark.figure
-def test_figure_09_matches_baseline():
+def test_figure_09_matches_baseline(resolution):
     # 0.01 dB and 1e-4 rad, as for Figure 7: far above rounding differences between BLAS
     # builds and the table interpolation's reproducibility (deterministic), far below any
     # change of physics or quadrature; the wheel curves are closed-form matrix solves.
@@ -15,4 +15,4 @@ def test_figure_09_matches_baseline():
                                     "wheel_14dof_jw600_db")}
     atol.update({name.replace("_db", "_phase_rad"): 1e-4 for name in list(atol)})
     atol["frequency_hz"] = 1e-12
-    compare_with_baseline(9, atol=atol)
+    compare_with_baseline(9, resolution, atol=atol)

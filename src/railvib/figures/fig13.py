@@ -14,7 +14,7 @@ from .base import (FigureData, PaperFigure, Statement, band_axis, close, metadat
 from .common import GROUNDS, PASSBY_RESOLUTION, RECEIVERS_M, passby_for
 
 _SLOW = "tests/paper/test_passby_statements.py::"
-_CI = "tests/paper/test_figure_13_17_ci_statements.py::"
+_DATA = "tests/paper/test_figure_statements_on_baselines.py::"
 
 STATEMENTS = (
     Statement(
@@ -25,11 +25,11 @@ STATEMENTS = (
         "The dynamic part carries more than half of every band's mean square above 4 Hz and "
         "more than 90 % from 8 Hz up; the quasi-static part is within 3 dB of the total in a "
         "band below 4 Hz, both grounds and distances (slow tests, 1-250 Hz). Below 4 Hz the two "
-        "grounds are within 3 dB of each other in the CI data (2-3.15 Hz bands; the stiff "
-        "ground up to 2.9 dB higher at 8 m, within 0.2 dB at 16 m).",
+        "grounds are within 3 dB of each other (1-3.15 Hz bands of the full data; the stiff "
+        "ground up to 2.8 dB higher at 8 m, within 0.15 dB at 16 m).",
         (_SLOW + "test_dynamic_part_dominates_above_4_hz",
          _SLOW + "test_quasi_static_matters_below_4_hz",
-         _CI + "test_figure_13_grounds_similar_below_4_hz")),
+         _DATA + "test_figure_13_grounds_similar_below_4_hz")),
     Statement(
         "Above 6 Hz the soft ground shows higher vibration levels (up to 20 dB at 16 Hz, close "
         "to the cut-on frequency of the soft ground, see Figure 7).",
@@ -41,9 +41,10 @@ STATEMENTS = (
         "At higher frequency, above 50 Hz for 8 m and 35 Hz for 16 m, the soft ground shows "
         "lower vibration levels due to a greater influence of damping",
         "agrees",
-        "In the CI data (bands up to 63 Hz) the soft ground is below the stiff one in the "
-        "63 Hz band at 8 m and in the 40-63 Hz bands at 16 m; higher bands are not tested.",
-        (_CI + "test_figure_13_soft_ground_lower_at_high_frequency",)),
+        "The soft ground is below the stiff one in every band from 63 Hz at 8 m (0.7 dB "
+        "above it in the 50 Hz band) and from 40 Hz at 16 m, by up to 17 dB (8 m) and "
+        "27 dB (16 m) at 250 Hz (full data).",
+        (_DATA + "test_figure_13_soft_ground_lower_at_high_frequency",)),
 )
 
 

@@ -22,16 +22,19 @@ CASES = {
 }
 
 _SLOW = "tests/paper/test_passby_statements.py::"
-_CI = "tests/paper/test_figure_13_17_ci_statements.py::"
+_DATA = "tests/paper/test_figure_statements_on_baselines.py::"
 
 STATEMENTS = {
     14: (Statement(
             "Figure 14(a) shows that the contact force is almost independent of the number of "
             "strips used for the track/ground loading (N_s = 1 and N_s = 8) for both ground "
             "types.",
-            "agrees",
-            "Within 1 dB in every band of the CI data (2-63 Hz), both grounds.",
-            (_CI + "test_figure_14_contact_force_almost_independent_of_the_strips",)),
+            "differs",
+            "Within 1 dB in every band up to 80 Hz on both grounds (at most 0.72 dB) and in "
+            "every band on the soft ground (at most 0.31 dB); on the stiff ground the 100 Hz "
+            "band, at the coupled wheel/track resonance, is 1.6 dB higher with N_s = 1.",
+            (_DATA + "test_figure_14_contact_force_almost_independent_of_the_strips",
+             _DATA + "test_figure_14_contact_force_within_1_db_below_the_coupled_resonance")),
          Statement(
             "for the soft ground, using a uniform track/ground loading distribution "
             "underestimates the predicted vibration level compared with the nominal case by up "
@@ -40,10 +43,11 @@ STATEMENTS = {
             "8 m from the track.",
             "agrees",
             "Soft ground: the largest underestimation in 20-80 Hz at 8 m is 1.5-6 dB (slow "
-            "test); in the CI data 3 +- 1 dB, at 40 Hz for 8 m and at 31.5 Hz for 16 m. The "
-            "stiff ground's 5 dB at 80 Hz is not tested (beyond the CI bands).",
+            "test); in the full data 3.1 dB at 40 Hz for 8 m and 2.6 dB at 31.5 Hz for 16 m. "
+            "Stiff ground: 4.2 dB at 80 Hz for 8 m, its largest underestimation.",
             (_SLOW + "test_one_strip_underestimates_the_ground_vibration",
-             _CI + "test_figure_14_one_strip_underestimates_at_16_m_near_31_5_hz"))),
+             _DATA + "test_figure_14_one_strip_underestimates_at_16_m_near_31_5_hz",
+             _DATA + "test_figure_14_stiff_ground_underestimates_by_5_db_at_80_hz"))),
     15: (Statement(
             "the differences between the two models occur mainly in the frequency range below "
             "10 Hz where the dynamics of the sprung mass and the suspension contribute to the "
@@ -58,11 +62,11 @@ STATEMENTS = {
             "quasi-static excitation which is independent of the dynamic properties of the "
             "vehicle.",
             "agrees",
-            "In the CI data the unsprung-mass and 10-DOF totals are within 1 dB of each other "
-            "in the 2 and 2.5 Hz bands (both grounds and distances), while they differ by more "
-            "than 5 dB at 4-5 Hz; the quasi-static part itself does not depend on the vehicle "
+            "The unsprung-mass and 10-DOF totals are within 0.6 dB of each other in the "
+            "1-2.5 Hz bands (both grounds and distances), while they differ by up to 8.2 dB "
+            "higher up; the quasi-static part itself does not depend on the vehicle "
             "(an exact identity, tests/unit/test_passby_system.py).",
-            (_CI + "test_figure_15_quasi_static_dominates_below_2_to_3_hz",))),
+            (_DATA + "test_figure_15_quasi_static_dominates_below_2_to_3_hz",))),
 }
 
 

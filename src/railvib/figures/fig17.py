@@ -27,9 +27,9 @@ STATEMENTS = (
         "Below 4 Hz the response is dominated by the quasi-static excitation so the "
         "correlation of the dynamic loads does not affect the response.",
         "agrees",
-        "In the CI data every two-rail variant is within 1.5 dB of the nominal model in the 2, "
-        "2.5 and 3.15 Hz bands (both grounds and distances).",
-        ("tests/paper/test_figure_13_17_ci_statements.py::"
+        "Every two-rail variant is within 1.3 dB of the nominal model in the 1-3.15 Hz "
+        "bands (both grounds and distances; full data).",
+        ("tests/paper/test_figure_statements_on_baselines.py::"
          "test_figure_17_correlation_does_not_matter_below_4_hz",)),
     Statement(
         "For the cases where uncorrelated excitation is assumed on the two rails, above 4 Hz "

@@ -1,13 +1,13 @@
 """The paper's statements about Figures 13-15 and 17 that its slow pass-by tests leave out.
 
-Checked on the figures' CI-resolution data (bands 2-63 Hz, two nodes per band, eight
+Checked on the figures' full-resolution data (bands 1-250 Hz, eight nodes per band, 48
 excitation points per octave: :data:`railvib.figures.common.PASSBY_RESOLUTION`), read from
-the committed regression baselines, which ``tests/regression/test_figure_NN.py`` keeps within
-0.05 dB of the computed figures; so these checks cost nothing and follow the baselines when
-those are regenerated on purpose. Statements about bands above 63 Hz are not checked here.
-The slow statement tests at a finer resolution over 1-250 Hz are in
-``test_passby_statements.py``. Statements our model does not reproduce would be
-``xfail(strict=True)`` with our numbers.
+the committed regression baselines ``figure_NN_full.npz``, which the slow
+``tests/regression/test_figure_NN.py[full]`` keeps within 0.05 dB of the computed figures
+(the same data the docs' gallery shows); so these checks cost nothing in CI and follow the
+baselines when those are regenerated on purpose. The slow statement tests that compute their
+own pass-bys are in ``test_passby_statements.py``. Statements our model does not reproduce
+would be ``xfail(strict=True)`` with our numbers.
 """
 
 from __future__ import annotations
@@ -26,8 +26,8 @@ AT_8_M, AT_16_M = 0, 1
 
 
 def figure(number):
-    """The figure's CI data and its nominal band centres [Hz]."""
-    data = FigureData.load(BASELINES / f"figure_{number:02d}_ci.npz")
+    """The figure's full-resolution data and its nominal band centres [Hz]."""
+    data = FigureData.load(BASELINES / f"figure_{number:02d}_full.npz")
     bands = np.array([nominal_band_centre(c) for c in data.arrays["band_centre_hz"]])
     return bands, data.arrays
 
@@ -35,8 +35,8 @@ def figure(number):
 def test_figure_13_grounds_similar_below_4_hz():
     """"Below 4 Hz, where the quasi-static response is significant, the response is similar
     for the two ground types." -- "similar" read as within 3 dB (a factor 2 in mean square)
-    in the bands below 4 Hz (2-3.15 Hz in the CI data), both distances; above, the soft
-    ground's excess grows to 10-20 dB."""
+    in the bands below 4 Hz (1-3.15 Hz), both distances; above, the soft ground's excess
+    grows to 10-20 dB."""
     bands, a = figure(13)
     total = a["level_total_db"]  # [ground, band, receiver]
     difference = total[SOFT] - total[STIFF]
@@ -47,7 +47,7 @@ def test_figure_13_grounds_similar_below_4_hz():
 def test_figure_13_soft_ground_lower_at_high_frequency():
     """"At higher frequency, above 50 Hz for 8 m and 35 Hz for 16 m, the soft ground shows
     lower vibration levels due to a greater influence of damping" -- in every band above
-    50 Hz at 8 m (in the CI data: the 63 Hz band) and above 35 Hz at 16 m (40-63 Hz), the
+    50 Hz at 8 m (63-250 Hz) and above 35 Hz at 16 m (40-250 Hz), the
     total level on the soft ground is below the stiff ground's."""
     bands, a = figure(13)
     total = a["level_total_db"]  # [ground, band, receiver]
@@ -58,6 +58,10 @@ def test_figure_13_soft_ground_lower_at_high_frequency():
         assert np.all(difference < 0.0), difference
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "within 1 dB in every band except the stiff ground's 100 Hz band, where N_s = 1 raises "
+    "the force by 1.6 dB at the coupled wheel/track resonance; elsewhere at most 0.72 dB "
+    "(stiff, 63 Hz) and 0.31 dB on the soft ground"))
 def test_figure_14_contact_force_almost_independent_of_the_strips():
     """"Figure 14(a) shows that the contact force is almost independent of the number of
     strips used for the track/ground loading (N_s = 1 and N_s = 8) for both ground types."
@@ -67,13 +71,21 @@ def test_figure_14_contact_force_almost_independent_of_the_strips():
     assert np.all(np.abs(a["force_difference_db"]) <= 1.0), a["force_difference_db"]
 
 
+def test_figure_14_contact_force_within_1_db_below_the_coupled_resonance():
+    """The part of "the contact force is almost independent of the number of strips [...] for
+    both ground types" that holds in our model: within 1 dB in every band up to 80 Hz, both
+    grounds (the exception is the stiff ground's 100 Hz band, see the test above)."""
+    bands, a = figure(14)
+    below = bands <= 80.0
+    assert np.all(np.abs(a["force_difference_db"][:, below]) <= 1.0), a["force_difference_db"]
+
+
 def test_figure_14_one_strip_underestimates_at_16_m_near_31_5_hz():
     """"for the soft ground, using a uniform track/ground loading distribution underestimates
     the predicted vibration level compared with the nominal case by up to about 3 dB at 40 Hz
     for a distance of 8 m and at 31.5 Hz for 16 m from the track." -- on the soft ground
     the largest underestimation in 20-63 Hz is 3 +- 1 dB in the 40 or 31.5 Hz band at 8 m and
-    in the 31.5 Hz band (or a neighbour) at 16 m. (The slow test checks 8 m at finer
-    resolution; the stiff ground's 80 Hz is beyond the CI bands.)"""
+    in the 31.5 Hz band (or a neighbour) at 16 m. (The stiff ground's 80 Hz: the next test.)"""
     bands, a = figure(14)
     band = (bands >= 20.0) & (bands <= 63.0)
     for receiver, paper_hz in ((AT_8_M, 40.0), (AT_16_M, 31.5)):
@@ -84,11 +96,24 @@ def test_figure_14_one_strip_underestimates_at_16_m_near_31_5_hz():
         assert bands[band][worst] / paper_hz == pytest.approx(1.0, rel=0.3), bands[band][worst]
 
 
+def test_figure_14_stiff_ground_underestimates_by_5_db_at_80_hz():
+    """"For the stiff ground [...] the maximum underestimation of 5 dB at 80 Hz for 8 m from
+    the track." -- on the stiff ground at 8 m the largest underestimation in 20-250 Hz is
+    5 +- 1 dB (the tolerance of the soft ground's "about 3 dB" test), in the 80 Hz band or
+    a neighbour."""
+    bands, a = figure(14)
+    band = bands >= 20.0
+    difference = a["ground_difference_db"][STIFF, band, AT_8_M]
+    worst = int(np.argmin(difference))
+    assert abs(-difference[worst] - 5.0) <= 1.0, difference
+    assert bands[band][worst] / 80.0 == pytest.approx(1.0, rel=0.3), bands[band][worst]
+
+
 def test_figure_15_quasi_static_dominates_below_2_to_3_hz():
     """"In Figure 15(b), below 2 to 3 Hz the total response is dominated by the quasi-static
     excitation which is independent of the dynamic properties of the vehicle." -- the total
-    level of the unsprung-mass model is within 1 dB of the 10-DOF model's in the 2 and
-    2.5 Hz bands at both distances and grounds, whereas the two vehicles' dynamic responses
+    level of the unsprung-mass model is within 1 dB of the 10-DOF model's in the bands up to
+    2.5 Hz at both distances and grounds, whereas the two vehicles' dynamic responses
     differ by up to about 8 dB a few bands higher (4-5 Hz), so 1 dB leaves the total to the
     vehicle-independent quasi-static part (whose independence is exact:
     tests/unit/test_passby_system.py)."""
@@ -102,7 +127,7 @@ def test_figure_15_quasi_static_dominates_below_2_to_3_hz():
 def test_figure_17_correlation_does_not_matter_below_4_hz():
     """"Below 4 Hz the response is dominated by the quasi-static excitation so the
     correlation of the dynamic loads does not affect the response." -- in the bands below
-    4 Hz (2, 2.5, 3.15 Hz) every two-rail variant is within 1.5 dB of the nominal model, half
+    4 Hz (1-3.15 Hz) every two-rail variant is within 1.5 dB of the nominal model, half
     the 3 dB that uncorrelated inputs take off a dynamic-dominated response, at both
     distances and grounds."""
     bands, a = figure(17)
