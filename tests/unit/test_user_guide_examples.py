@@ -8,13 +8,17 @@ the blocks that build a ground strip table (the examples keep it to a tiny band 
 table of ~10-15 s cold on 2 cores, read from the test cache afterwards), so that a failure
 says whether the cheap examples or the pass-by ones broke. A marked TOML block must load as a
 scenario and build; the one marked ``default-scenario`` must be
-:func:`railvib.default_scenario`. Every Python block of the guide must be marked, so that no
+:func:`railvib.default_scenario`. A text block marked ``output`` must be exactly what the
+Python block before it prints (this keeps the document true to the code; it checks no
+physics). Every Python block of the guide must be marked, so that no
 example escapes these tests, and every ``$ railvib ...`` line of a console block must be
 accepted by the command's argument parser.
 """
 
 from __future__ import annotations
 
+import contextlib
+import io
 import re
 import shlex
 import tomllib
@@ -106,13 +110,38 @@ def _python_blocks(blocks, *, with_table: bool) -> list[Block]:
     return [b for b in blocks if b.language == "python" and b.mark in marks]
 
 
-def _run_blocks(blocks: list[Block]) -> None:
+def _shown_output(block: Block, document: list[Block]) -> str | None:
+    """The text block marked ``output`` right after ``block`` in its document, if any."""
+    following = document.index(block) + 1
+    if following < len(document) and document[following].mark == "output":
+        return document[following].code
+    return None
+
+
+def _run_blocks(blocks: list[Block], document: list[Block]) -> None:
     assert blocks, "no marked Python example found (is the mark syntax still recognised?)"
     namespace: dict = {"__name__": "__user_guide__"}
     for block in blocks:
         # line numbers of a traceback point into the document
         code = compile("\n" * (block.line - 1) + block.code, str(block.document), "exec")
-        exec(code, namespace)
+        printed = io.StringIO()
+        with contextlib.redirect_stdout(printed):
+            exec(code, namespace)
+        shown = _shown_output(block, document)
+        if shown is not None:
+            assert printed.getvalue() == shown, (
+                f"{block.document}:{block.line}: the output shown differs from the output")
+
+
+def test_every_output_shown_follows_a_python_example():
+    shown = 0
+    for document in (GUIDE_BLOCKS, README_BLOCKS):
+        for i, block in enumerate(document):
+            if block.mark == "output":
+                shown += 1
+                assert i > 0 and document[i - 1].language == "python" and \
+                    document[i - 1].mark in ("", "table"), f"{block.document}:{block.line}"
+    assert shown, "no output block found (is the mark syntax still recognised?)"
 
 
 def test_every_python_example_of_the_guide_is_marked_for_testing():
@@ -124,20 +153,20 @@ def test_every_python_example_of_the_guide_is_marked_for_testing():
 
 
 def test_the_python_examples_of_the_guide_without_a_ground_table_run():
-    _run_blocks(_python_blocks(GUIDE_BLOCKS, with_table=False))
+    _run_blocks(_python_blocks(GUIDE_BLOCKS, with_table=False), GUIDE_BLOCKS)
 
 
 def test_all_python_examples_of_the_guide_run():
     """With the ones that build a ground strip table and compute small pass-bys."""
-    _run_blocks(_python_blocks(GUIDE_BLOCKS, with_table=True))
+    _run_blocks(_python_blocks(GUIDE_BLOCKS, with_table=True), GUIDE_BLOCKS)
 
 
 def test_the_python_examples_of_the_readme_without_a_ground_table_run():
-    _run_blocks(_python_blocks(README_BLOCKS, with_table=False))
+    _run_blocks(_python_blocks(README_BLOCKS, with_table=False), README_BLOCKS)
 
 
 def test_all_python_examples_of_the_readme_run():
-    _run_blocks(_python_blocks(README_BLOCKS, with_table=True))
+    _run_blocks(_python_blocks(README_BLOCKS, with_table=True), README_BLOCKS)
 
 
 def _toml_blocks(mark: str) -> list[Block]:
@@ -172,6 +201,7 @@ def _railvib_commands() -> list[tuple[str, str]]:
                 if not text.startswith("$ "):
                     continue
                 text = text[2:]
+            text = re.sub(r"^(?:[A-Z_]+=\S*\s+)+", "", text)   # environment settings
             if not text.startswith("railvib "):
                 continue
             text = text.split("#", 1)[0].strip()     # a trailing comment explains the command
