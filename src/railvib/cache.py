@@ -69,17 +69,27 @@ def _jsonable(value):
     return value
 
 
+#: Parts of the package that cannot change a cached array (presentation, command line,
+#: parameter tables whose values enter the keys anyway); edits there keep the cache valid.
+_NOT_FINGERPRINTED = ("figures", "testing", "presets", "scenarios", "cli.py", "mainjob.py",
+                      "results.py", "__main__.py")
+
+
 @lru_cache(maxsize=1)
 def source_fingerprint() -> str:
     """SHA-256 of the railvib package's Python sources (read once per process).
 
     Part of every key: the cached arrays are results of this code, and a development
-    checkout changes it without changing the version.
+    checkout changes it without changing the version. The presentation and command-line
+    modules (:data:`_NOT_FINGERPRINTED`) are left out.
     """
     root = Path(__file__).resolve().parent
     digest = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
-        digest.update(path.relative_to(root).as_posix().encode())
+        relative = path.relative_to(root)
+        if relative.parts[0] in _NOT_FINGERPRINTED:
+            continue
+        digest.update(relative.as_posix().encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:24]
 

@@ -1,8 +1,8 @@
 """The paper's statements about the pass-by (Figures 13-15 and 17), each quoted.
 
 These need the full band range at a resolution that resolves the train's geometry filter
-(docs/theory/passby.rst), so they are slow (minutes; seconds with a warm disk cache): run with ``pytest -m slow tests/paper``. The exact identities behind
-them (3 dB on the centreline, correlated + anticorrelated = 2 x uncorrelated, ...) are fast
+(docs/theory/passby.rst), so they are slow (minutes; seconds with a warm disk cache): run
+with ``pytest -m slow tests/paper``. The exact identities behind them (3 dB on the centreline, correlated + anticorrelated = 2 x uncorrelated, ...) are fast
 unit and property tests (tests/unit/test_passby_*.py, tests/properties/).
 Statements our model does not reproduce are ``xfail(strict=True)`` with our numbers.
 """
@@ -102,9 +102,10 @@ def test_uncorrelated_3_db_below_in_the_low_dynamic_range():
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "ours stays near -3 dB only up to 16 Hz on the soft ground (-0.8 dB at 20 Hz, +1.1 to +3.4 "
-    "dB from 25 Hz) and up to 31.5 Hz on the stiff ground (-0.2 dB at 40 Hz) for J_w = 927: "
-    "the sleeper and wheelset roll responses raise the antisymmetric part above ~20-40 Hz"))
+    "ours stays near -3 dB only up to 16 Hz on the soft ground (-0.8/-0.2 dB at 20 Hz at "
+    "8/16 m, +0.8 to +2.8 dB from 25 to 63 Hz) and up to 31.5 Hz on the stiff ground "
+    "(-0.3/-0.2 dB at 40 Hz) for J_w = 927: the sleeper and wheelset roll responses raise "
+    "the antisymmetric part above ~20-40 Hz"))
 def test_uncorrelated_about_3_db_below_up_to_63_hz():
     """"above 4 Hz and up to 63 Hz for the model with J_w = 927 kg m^2 [...] a constant value
     of 3 dB lower" -- within 1 dB of -3 dB in 5-50 Hz."""
@@ -139,9 +140,9 @@ def test_partially_correlated_close_to_full_below_20_hz():
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "on the stiff ground ours falls to -1.9/-2.0 dB at 25-31.5 Hz as stated, but on the soft "
-    "ground it rises instead (+0.9 to +3.4 dB from 25 Hz), the roll responses again; above "
-    "~28 Hz the substitute input is incoherent, so partial = uncorrelated there"))
+    "on the stiff ground ours falls to -1.8/-1.9 dB at 25-31.5 Hz as stated, but on the soft "
+    "ground it rises instead (+0.8 to +2.8 dB from 25 to 63 Hz), the roll responses again; "
+    "above ~28 Hz the substitute input is incoherent, so partial = uncorrelated there"))
 def test_partially_correlated_tends_to_minus_3_db_above_20_hz():
     """"Above 20 Hz the vibration levels decrease and tend to the -3 dB value of the
     uncorrelated case." -- 1-4.5 dB below the nominal model in 25-40 Hz."""

@@ -38,10 +38,10 @@ STATEMENTS = (
         "3 dB lower than the case of the symmetric (fully correlated) loading.",
         "differs",
         "Within 0.5 dB of -3 dB in 6.3-12.5 Hz for both J_w, grounds and distances, but for "
-        "J_w = 927 ours stays near -3 dB only up to 16 Hz on the soft ground (-0.8 dB at "
-        "20 Hz, +1.1 to +3.4 dB from 25 Hz) and up to 31.5 Hz on the stiff ground (-0.2 dB at "
-        "40 Hz): the sleeper and wheelset roll responses raise the antisymmetric part above "
-        "~20-40 Hz.",
+        "J_w = 927 ours stays near -3 dB only up to 16 Hz on the soft ground (-0.8/-0.2 dB at "
+        "20 Hz at 8/16 m, +0.8 to +2.8 dB from 25 to 63 Hz) and up to 31.5 Hz on the stiff "
+        "ground (-0.3/-0.2 dB at 40 Hz): the sleeper and wheelset roll responses raise the "
+        "antisymmetric part above ~20-40 Hz.",
         (_SLOW + "test_uncorrelated_3_db_below_in_the_low_dynamic_range",
          _SLOW + "test_uncorrelated_about_3_db_below_up_to_63_hz")),
     Statement(
@@ -51,8 +51,8 @@ STATEMENTS = (
         "the uncorrelated case.",
         "differs",
         "Within 1 dB of the fully correlated case in 1-16 Hz (both grounds), as stated. Above "
-        "20 Hz on the stiff ground ours falls to -1.9/-2.0 dB at 25-31.5 Hz as stated, but on "
-        "the soft ground it rises instead (+0.9 to +3.4 dB from 25 Hz), the roll responses "
+        "20 Hz on the stiff ground ours falls to -1.8/-1.9 dB at 25-31.5 Hz as stated, but on "
+        "the soft ground it rises instead (+0.8 to +2.8 dB from 25 to 63 Hz), the roll responses "
         "again; above ~28 Hz the substitute input is incoherent, so partially correlated = "
         "uncorrelated there (its coherence: below 0.31 under 3 m, above 23 Hz).",
         ("tests/paper/test_figure_10_11_statements.py::test_weak_correlation_at_short_wavelengths",
