@@ -225,3 +225,25 @@ def test_the_railvib_commands_shown_are_accepted(where, command):
         build_parser().parse_args(arguments)
     except SystemExit as exit_:
         pytest.fail(f"{where}: `{command}` is rejected by the parser (exit {exit_.code})")
+
+
+def _subcommand_options() -> list[tuple[str, str]]:
+    import argparse
+
+    parser = build_parser()
+    (commands,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    options = []
+    for name, sub in commands.choices.items():
+        for action in sub._actions:
+            long = [s for s in action.option_strings if s.startswith("--") and s != "--help"]
+            options += [(name, s) for s in long]
+    return options
+
+
+@pytest.mark.parametrize("command, option", _subcommand_options(),
+                         ids=[f"{c} {o}" for c, o in _subcommand_options()])
+def test_the_guide_explains_every_option(command, option):
+    """An option added to the command line without a word in the user guide fails here."""
+    mentioned = re.search(rf"(?<![\w-]){re.escape(option)}(?![\w-])",
+                          GUIDE.read_text(encoding="utf-8"))
+    assert mentioned, f"railvib {command} {option} is not described in {GUIDE.name}"
