@@ -51,7 +51,11 @@ def cache_directory() -> Path:
 
 
 def caching_disabled() -> bool:
-    """True when ``$RAILVIB_NO_CACHE`` is set to a non-empty value other than ``0``."""
+    """True when ``$RAILVIB_NO_CACHE`` is set to a non-empty value other than ``0``.
+
+    Then nothing is read from or written to the disk cache: neither the arrays of
+    :func:`cached_array` nor the strip tables.
+    """
     return os.environ.get("RAILVIB_NO_CACHE", "") not in ("", "0")
 
 
@@ -75,19 +79,22 @@ _NOT_FINGERPRINTED = ("figures", "testing", "presets", "scenarios", "cli.py", "m
                       "results.py", "__main__.py")
 
 
-@lru_cache(maxsize=1)
-def source_fingerprint() -> str:
+@lru_cache(maxsize=8)
+def source_fingerprint(only: tuple[str, ...] | None = None) -> str:
     """SHA-256 of the railvib package's Python sources (read once per process).
 
     Part of every key: the cached arrays are results of this code, and a development
     checkout changes it without changing the version. The presentation and command-line
-    modules (:data:`_NOT_FINGERPRINTED`) are left out.
+    modules (:data:`_NOT_FINGERPRINTED`) are left out; ``only`` restricts it to some top-level
+    modules and subpackages (e.g. ``("soil", "interface")`` for the strip tables).
     """
     root = Path(__file__).resolve().parent
     digest = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
         relative = path.relative_to(root)
         if relative.parts[0] in _NOT_FINGERPRINTED:
+            continue
+        if only is not None and relative.parts[0] not in only:
             continue
         digest.update(relative.as_posix().encode())
         digest.update(path.read_bytes())

@@ -7,10 +7,13 @@
     Regenerate the paper's figures that railvib reproduces (:mod:`railvib.figures`): a PNG and
     its data per figure, into a folder, with a progress bar on a terminal.
 ``railvib run [SCENARIO]``
-    The main job on a scenario (default: the paper's nominal case). Until the pass-by
-    prediction is built it reports what the scenario's ground does (Rayleigh-wave dispersion,
-    Rayleigh speeds of the materials, a surface-compliance summary) and says which parts of
-    the chain are not built yet. ``--output DIR`` writes the summary as CSV files and a plot.
+    The main job on a scenario (default: the paper's nominal case): the pass-by prediction at
+    its receivers, printed as a table of one-third-octave band levels (total and dynamic) and
+    written with the scenario, the version and a plot into a new result folder.
+    ``--ground-summary`` reports only what the scenario's ground does (Rayleigh-wave
+    dispersion, Rayleigh speeds of the materials, a surface-compliance summary).
+``railvib cache [--clear]``
+    The disk cache of strip tables, transfer banks and rail receptances.
 
 The command line is the only place in railvib that prints (to ``sys.stdout``); the library
 reports through :mod:`logging`, whose level ``-v`` / ``-vv`` raise. Bad input (a
@@ -621,7 +624,7 @@ def _run_cache(args: argparse.Namespace) -> int:
         kind = path.name.rsplit("-", 1)[0]
         kinds.setdefault(kind, []).append(path.stat().st_size)
     print(f"railvib cache: {folder} (set RAILVIB_CACHE_DIR to move it, RAILVIB_NO_CACHE=1 to "
-          f"switch the cached arrays off)")
+          f"switch it off)")
     rows = [(kind, len(sizes), f"{sum(sizes) / 1e6:.1f}") for kind, sizes in sorted(kinds.items())]
     rows.append(("total", len(entries), f"{sum(sum(v) for v in kinds.values()) / 1e6:.1f}"))
     print(format_table(("KIND", "FILES", "MB"), rows))

@@ -13,7 +13,7 @@ from typing import Sequence
 
 from .conventions import nominal_band_centre
 from .passby import PassbyResult
-from .results import default_output_folder, write_results
+from .results import check_output_folder, default_output_folder, write_results
 from .scenario import Scenario, load_scenario
 from .system import build
 
@@ -66,13 +66,15 @@ def run_passby(scenario=None, *, output: str | Path | None = None, progress=None
 
     scenario = apply_overrides(default_scenario() if scenario is None else scenario,
                                **overrides)
-    system = build(scenario)
-    logger.info("pass-by for %s at %.2f m/s, receivers %s", scenario.source, system.speed,
-                list(system.receivers))
-    result = system.passby(progress=progress)
     folder = None
     if write:
         folder = Path(output) if output is not None else default_output_folder()
+        check_output_folder(folder)          # before minutes of computing, not after
+    system = build(scenario)
+    logger.info("pass-by for %s at %.2f m/s, receivers %s m", scenario.source, system.speed,
+                ", ".join(f"{y:g}" for y in system.receivers))
+    result = system.passby(progress=progress)
+    if write:
         write_results(result, folder, scenario=scenario)
     return result, folder
 

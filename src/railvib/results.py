@@ -115,6 +115,14 @@ def default_output_folder(base: str | os.PathLike = ".") -> Path:
     return candidate
 
 
+def check_output_folder(folder) -> None:
+    """Raise ``ValueError`` if ``folder`` exists (results never overwrite a folder silently)."""
+    folder = Path(folder)
+    if folder.exists():
+        raise ValueError(f"output folder {str(folder)!r} exists already; choose another one "
+                         f"or allow overwriting")
+
+
 def write_results(result: PassbyResult, folder: str | os.PathLike, *, scenario=None,
                   overwrite: bool = False) -> list[Path]:
     """Write ``passby.json``, ``bands.csv``, ``passby.png`` (and ``scenario.toml``) atomically.
@@ -128,9 +136,8 @@ def write_results(result: PassbyResult, folder: str | os.PathLike, *, scenario=N
         Written as ``scenario.toml`` for reproduction.
     """
     folder = Path(folder)
-    if folder.exists() and not overwrite:
-        raise ValueError(f"output folder {str(folder)!r} exists already; choose another one "
-                         f"or allow overwriting")
+    if not overwrite:
+        check_output_folder(folder)
     folder.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
     try:

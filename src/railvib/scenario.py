@@ -202,7 +202,12 @@ def load_scenario(mapping_or_path, *, source: str | None = None) -> Scenario:
         try:
             text = path.read_text(encoding="utf-8")
         except OSError as exc:
-            raise ScenarioError(f"cannot read scenario file {str(path)!r}: {exc.strerror}") from None
+            hint = ""
+            if not path.exists() and path.suffix == "" and len(path.parts) == 1:
+                hint = ("; it is not an example scenario either (known: "
+                        f"{', '.join(sorted(example_scenarios()))})")
+            raise ScenarioError(f"cannot read scenario file {str(path)!r}: {exc.strerror}"
+                                f"{hint}") from None
         try:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:

@@ -182,13 +182,14 @@ class System:
         return min(moving.ground_wave_speeds(self.interface) or
                    (self.soil.lowest_wave_speed() or 100.0,))
 
-    def ensure_table(self, omega_exc: float, speed: float) -> None:
+    def ensure_table(self, omega_exc: float, speed: float, progress=None) -> None:
         """Make the ground serve excitations up to ``omega_exc`` [rad/s] at ``speed`` [m/s].
 
         Builds (or loads from the disk cache) a strip table whose box reaches the
         wavenumbers where the ground still matters for the track,
         ``kx_max = max(40, 1.5 omega_exc / c_min)``, and the moving-frame frequencies
         ``omega_exc + speed kx_max``; keeps the current table if it covers that already.
+        ``progress``: a tqdm-like wrapper shown while a table is built.
         """
         from .interface.strips import StripInterface
         from .interface.table import StripTable
@@ -203,7 +204,7 @@ class System:
                 and current.omega_max >= omega_exc + speed * kx_max):
             return
         table = StripTable.build(self.interface, kx_max=kx_max, omega_max=omega_exc,
-                                 speed_max=speed)
+                                 speed_max=speed, progress=progress or False)
         self._ground = TabulatedGround(table, self.interface)
 
     def _require(self, *names: str) -> None:
@@ -331,7 +332,7 @@ class System:
         shape = (positions.size, n_rails)
         omega, weights = pb.excitation_grid(bands.lower[0], bands.upper[-1], speed,
                                             self._slowest_wave_speed(), points_per_octave)
-        self.ensure_table(omega.max(), speed)
+        self.ensure_table(omega.max(), speed, progress)
         frequencies = bands.frequency_hz.ravel()
         key = ("bank", speed, tuple(y), tuple(frequencies), tuple(omega))
         bank = self._cache.get(key)
@@ -343,7 +344,8 @@ class System:
                                          progress))
             self._cache[key] = bank
         contact = self.contact_forces(omega / (2.0 * np.pi), speed,
-                                      rail_receptance=self._rail_receptance(omega, speed))
+                                      rail_receptance=self._rail_receptance(omega, speed,
+                                                                            progress))
         forces = contact.forces.reshape(omega.size, len(contact.inputs), *shape)
         pin = input_psd(self.unevenness, omega / speed, n_rails)
         static = np.asarray(self.train.static_wheel_loads(), dtype=float).reshape(shape)
@@ -356,7 +358,7 @@ class System:
             bank, frequencies, omega, weights, positions, static, forces, pin, speed, y,
             duration_s=self.train.length / speed, bands=bands, metadata=metadata)
 
-    def _rail_receptance(self, omega, speed) -> np.ndarray:
+    def _rail_receptance(self, omega, speed, progress=None) -> np.ndarray:
         """Moving-frame rail receptances between the train's contacts (cached)."""
         positions = np.asarray(self.train.axle_positions, dtype=float)
         omega = np.asarray(omega, dtype=float)
@@ -367,7 +369,7 @@ class System:
                 "rail-receptance", {"speed": speed, "positions": positions, "omega": omega,
                                     "rule": PASSBY_RAIL_RULE},
                 lambda: _blockwise_rail_receptance(self.track, self.ground, omega, speed,
-                                                   positions))
+                                                   positions, progress))
             self._cache[key] = value
         return value
 
@@ -417,7 +419,8 @@ class System:
         return other
 
 
-def _blockwise_rail_receptance(track, ground, omega, speed, positions) -> np.ndarray:
+def _blockwise_rail_receptance(track, ground, omega, speed, positions, progress=None
+                               ) -> np.ndarray:
     """:func:`~railvib.interaction.rail_receptance_matrix` in blocks of frequencies spread
     over the worker processes (:func:`railvib.parallel.ordered_map`)."""
     from . import interaction
@@ -432,8 +435,10 @@ def _blockwise_rail_receptance(track, ground, omega, speed, positions) -> np.nda
         return interaction.rail_receptance_matrix(track, ground, omega[edges[i]:edges[i + 1]],
                                                   speed, positions, **PASSBY_RAIL_RULE)
 
-    workers = 1 if blocks == 1 else None
-    return np.concatenate(list(ordered_map(block, blocks, workers=workers)), axis=0)
+    results = ordered_map(block, blocks, workers=1 if blocks == 1 else None)
+    if progress is not None:
+        results = progress(results, total=blocks, desc="rail receptances")
+    return np.concatenate(list(results), axis=0)
 
 
 def _extrapolation_note(unevenness, wavenumber, speed) -> str | None:

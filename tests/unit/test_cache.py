@@ -151,3 +151,23 @@ def test_the_source_fingerprint_covers_the_physics_not_the_presentation(monkeypa
         assert fingerprint() != original
     finally:
         cache.source_fingerprint.cache_clear()
+
+
+def test_strip_table_keys_follow_the_ground_sources_and_no_cache_switches_tables_off(
+        cache_dir, monkeypatch):
+    """A strip table is a result of the soil and interface code: its key holds their source
+    fingerprint (not the track's, so track edits keep tables), and RAILVIB_NO_CACHE also
+    keeps tables off the disk."""
+    from railvib.interface import table
+    from railvib.interface.table import TABLE_SOURCES, StripTable, TableGrid
+
+    assert "track" not in TABLE_SOURCES and {"soil", "interface"} <= set(TABLE_SOURCES)
+    interface = railvib.build().interface
+    grid = TableGrid.for_interface(interface, kx_max=1.0, omega_max=15.0)
+    key = StripTable.cache_key(interface, grid)
+    with monkeypatch.context() as patch:
+        patch.setattr(table, "source_fingerprint", lambda only=None: "an edited ground model")
+        assert StripTable.cache_key(interface, grid) != key
+    monkeypatch.setenv("RAILVIB_NO_CACHE", "1")
+    StripTable.build(interface, kx_max=1.0, omega_max=15.0, grid=grid)
+    assert not list(cache_dir.glob("strip-table-*"))

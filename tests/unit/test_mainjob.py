@@ -36,3 +36,16 @@ def test_band_table_lists_every_band_and_receiver(passby_result):
     first = lines[3].split()
     assert first[0] == "4"
     assert float(first[1]) == pytest.approx(result.level_total_db[0, 0], abs=0.05)
+
+
+def test_an_existing_output_folder_stops_the_run_before_any_computing(tmp_path, monkeypatch):
+    """A run never overwrites a result folder, and says so before minutes of computing."""
+    import railvib
+    from railvib import mainjob
+
+    def no_build(*args, **kwargs):
+        raise AssertionError("the system was built although the output folder exists")
+
+    monkeypatch.setattr(mainjob, "build", no_build)
+    with pytest.raises(ValueError, match="exists already"):
+        mainjob.run_passby(railvib.default_scenario(), output=tmp_path)

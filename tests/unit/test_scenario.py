@@ -121,3 +121,18 @@ def test_example_scenarios_load_and_build():
 
 def test_nominal_example_is_the_default_scenario():
     assert load_scenario("nominal-soft").to_dict() == default_scenario().to_dict()
+
+
+def test_an_unknown_example_name_lists_the_known_ones():
+    with pytest.raises(ScenarioError, match="not an example scenario either.*nominal-soft"):
+        load_scenario("nominal-mars")
+
+
+def test_a_misspelt_track_parameter_names_the_nearest_and_the_allowed_ones():
+    import railvib
+
+    data = railvib.default_scenario().to_dict()
+    data["track"]["rail_mas"] = 60.0
+    with pytest.raises(ScenarioError, match=r"\[track\] unknown track parameter 'rail_mas' "
+                                            r"\(did you mean 'rail_mass'\?\); allowed: .*pad"):
+        railvib.build(data)

@@ -34,7 +34,7 @@ import numpy as np
 from scipy import ndimage
 
 from .._version import __version__
-from ..cache import cache_directory
+from ..cache import cache_directory, caching_disabled, source_fingerprint
 from ..parallel import ordered_map
 from ..validation import check_positive
 from .base import InterfaceModel
@@ -46,6 +46,9 @@ __all__ = ["TableGrid", "StripTable", "cache_directory"]
 
 #: Format version of the cached ``.npz`` files (part of the cache key).
 TABLE_FORMAT = 1
+
+#: The modules a table's values come from (their source is part of the cache key).
+TABLE_SOURCES = ("soil", "interface", "conventions.py", "validation.py", "parallel.py")
 
 #: ``w = 0+`` is evaluated at this fraction of ``w0`` (the damped static limit).
 _ZERO_PLUS = 1e-6
@@ -319,7 +322,7 @@ class StripTable(InterfaceModel):
     # -- building and caching ----------------------------------------------------------------
     @classmethod
     def build(cls, interface: StripInterface, *, kx_max, omega_max, speed_max=0.0,
-              grid: TableGrid | None = None, cache: bool = True, progress: bool = False,
+              grid: TableGrid | None = None, cache: bool = True, progress=False,
               **grid_options) -> "StripTable":
         """Tabulate the strip flexibility of ``interface`` (or load it from the cache).
 
@@ -336,9 +339,11 @@ class StripTable(InterfaceModel):
         grid : TableGrid, optional
             An explicit grid (then ``kx_max``, ``omega_max``, ``speed_max`` only document it).
         cache : bool
-            Load from / save to :func:`cache_directory` (key: soil, interface, grid, version).
-        progress : bool
-            Show a tqdm progress bar over the rows.
+            Load from / save to :func:`cache_directory` (key: :meth:`cache_key`); off when
+            ``RAILVIB_NO_CACHE`` is set.
+        progress : bool or callable
+            ``True``: a tqdm progress bar over the rows; a callable: a tqdm-like wrapper
+            ``progress(iterable, total=..., desc=...)`` (as the command line passes).
         **grid_options
             Passed to :meth:`TableGrid.for_interface`.
         """
@@ -353,6 +358,7 @@ class StripTable(InterfaceModel):
             grid = TableGrid.for_interface(interface, kx_max=kx_max,
                                            omega_max=omega_max + speed_max * kx_max,
                                            **grid_options)
+        cache = cache and not caching_disabled()
         path = cache_directory() / f"strip-table-{cls.cache_key(interface, grid)}.npz"
         if cache and path.exists():
             try:
@@ -386,7 +392,9 @@ class StripTable(InterfaceModel):
                                               interface.separations)
 
         iterator = ordered_map(row, grid.n_rows)
-        if progress:
+        if callable(progress):
+            iterator = progress(iterator, total=grid.n_rows, desc="strip table")
+        elif progress:
             from tqdm.auto import tqdm
 
             iterator = tqdm(iterator, total=grid.n_rows, desc="strip table", unit="row")
@@ -398,12 +406,14 @@ class StripTable(InterfaceModel):
 
     @staticmethod
     def cache_key(interface: StripInterface, grid: TableGrid) -> str:
-        """Hash of the soil, the interface, the grid and the railvib version."""
+        """Hash of the soil, the interface, the grid, the railvib version and the source of
+        the modules the table is computed with (:data:`TABLE_SOURCES`)."""
         soil = interface.soil
         soil_id = soil.to_dict() if callable(getattr(soil, "to_dict", None)) else repr(soil)
         content = {"soil": soil_id, "soil_type": type(soil).__qualname__,
                    "interface": interface.to_dict(), "grid": grid.to_dict(),
-                   "version": __version__, "format": TABLE_FORMAT}
+                   "version": __version__, "format": TABLE_FORMAT,
+                   "source": source_fingerprint(TABLE_SOURCES)}
         text = json.dumps(content, sort_keys=True, default=repr)
         return hashlib.sha256(text.encode()).hexdigest()[:24]
 

@@ -349,6 +349,7 @@ class _ParameterisedTrack(CrossSectionTrack):
     def __init__(self, parameters=None, **fields) -> None:
         cls = self._parameter_class
         if parameters is None:
+            _check_field_names(cls, fields)
             parameters = cls(**fields)
         elif fields:
             raise ValueError(f"give either a {cls.__name__} or its fields, not both "
@@ -359,6 +360,20 @@ class _ParameterisedTrack(CrossSectionTrack):
         self.parameters = parameters
         to_kwargs = _slab_kwargs if cls is SlabTrack else _ballasted_kwargs
         super().__init__(**to_kwargs(parameters, self._n_beams))
+
+
+def _check_field_names(cls, fields) -> None:
+    """An unknown parameter is a ValueError that names it and lists the allowed ones."""
+    import dataclasses
+    import difflib
+
+    allowed = [f.name for f in dataclasses.fields(cls)]
+    for key in fields:
+        if key not in allowed:
+            close = difflib.get_close_matches(key, allowed, n=1)
+            guess = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ValueError(f"unknown track parameter {key!r}{guess}; allowed: "
+                             f"{', '.join(allowed)}")
 
 
 class SingleBeamTrack(_ParameterisedTrack):
