@@ -9,6 +9,11 @@ pickling them; only the small results travel back.
 ``RAILVIB_WORKERS`` sets the number of processes (``1``: everything in this process); the
 default is the number of cores this process may use, at most :data:`MAX_DEFAULT_WORKERS`.
 Where ``fork`` is not available (Windows, or macOS where it is unsafe) the work runs serially.
+
+Each piece runs with the BLAS limited to one thread (``threadpoolctl``): its matrix products
+are small, and BLAS threads on top of the worker processes only compete for the same cores
+(measured on 2 cores: the nominal transfer bank takes 17.1 s serially with two BLAS threads,
+13.5 s with one, and 8.3 s on two workers with one each).
 """
 
 from __future__ import annotations
@@ -18,6 +23,8 @@ import multiprocessing
 import os
 import sys
 from typing import Callable, Iterator
+
+from threadpoolctl import threadpool_limits
 
 logger = logging.getLogger(__name__)
 
@@ -52,6 +59,12 @@ def _fork_available() -> bool:
     return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
 
 
+def _limit_blas_threads() -> None:
+    """Worker initialiser: one BLAS thread for the worker's whole life (set once: each
+    ``threadpool_limits`` call inspects the loaded libraries, ~50 ms)."""
+    threadpool_limits(limits=1, user_api="blas")
+
+
 def _call(index: int):
     return index, _task(index)
 
@@ -80,13 +93,14 @@ def ordered_map(task: Callable[[int], object], count: int, *, workers: int | Non
     workers = min(workers, count)
     if workers <= 1 or not _fork_available() or _task is not None:
         # (a task already running means we are inside a worker or a nested map: stay serial)
-        for index in range(count):
-            yield task(index)
+        with threadpool_limits(limits=1, user_api="blas"):
+            for index in range(count):
+                yield task(index)
         return
     _task = task
     try:
         context = multiprocessing.get_context("fork")
-        with context.Pool(workers) as pool:
+        with context.Pool(workers, initializer=_limit_blas_threads) as pool:
             logger.debug("running %d pieces on %d worker processes", count, workers)
             for _, result in pool.imap(_call, range(count)):
                 yield result
