@@ -169,12 +169,14 @@ class System:
         its speed (built on first use, cached on disk); for other interfaces the interface.
         """
         if self._ground is None:
+            from .conventions import third_octave_bands
             from .passby import excitation_grid
 
             speed = self.speed
-            omega, _ = excitation_grid(self.scenario.run("f_min_hz"),
-                                       self.scenario.run("f_max_hz") * 1.13, speed,
-                                       self._slowest_wave_speed())
+            # the band edges of the scenario's range, as System.passby uses them (one table)
+            _, lower, upper = third_octave_bands(self.scenario.run("f_min_hz"),
+                                                 self.scenario.run("f_max_hz"))
+            omega, _ = excitation_grid(lower[0], upper[-1], speed, self._slowest_wave_speed())
             self.ensure_table(omega.max(), speed)
         return self._ground
 

@@ -171,3 +171,33 @@ def test_strip_table_keys_follow_the_ground_sources_and_no_cache_switches_tables
     monkeypatch.setenv("RAILVIB_NO_CACHE", "1")
     StripTable.build(interface, kx_max=1.0, omega_max=15.0, grid=grid)
     assert not list(cache_dir.glob("strip-table-*"))
+
+
+def test_the_system_ground_is_the_table_the_pass_by_uses(monkeypatch):
+    """``system.ground`` asks for the same table as the pass-by of the scenario's bands, so
+    the two share one cache entry (not two tables of nearly the same size)."""
+    from railvib.interface.table import StripTable
+
+    built = []
+    monkeypatch.setattr(StripTable, "build", classmethod(
+        lambda cls, interface, **options: built.append(options) or _FakeTable(options)))
+    railvib.build().ground
+    system = railvib.build()
+    system.ensure_table(*_passby_table_request(system))
+    assert len(built) == 2 and built[0] == built[1]
+
+
+class _FakeTable:
+    def __init__(self, options):
+        from types import SimpleNamespace
+
+        self.grid = SimpleNamespace(kx_max=options["kx_max"],
+                                    omega_max=options["omega_max"]
+                                    + options["speed_max"] * options["kx_max"])
+
+
+def _passby_table_request(system):
+    bands = pb.BandQuadrature(system.scenario.run("f_min_hz"), system.scenario.run("f_max_hz"))
+    omega, _ = pb.excitation_grid(bands.lower[0], bands.upper[-1], system.speed,
+                                  system._slowest_wave_speed())
+    return omega.max(), system.speed
