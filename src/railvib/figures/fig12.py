@@ -16,8 +16,8 @@ import functools
 
 import numpy as np
 
-from .base import (FigureData, PaperFigure, Statement, close, metadata, new_axes_grid,
-                   register)
+from .base import (FigureData, PaperFigure, Statement, band_axis, close, metadata,
+                   new_axes_grid, register)
 from .common import GROUNDS, PAPER_SPEED_M_S, system_for
 
 #: Band centres of the figures [Hz] and intervals per band of the band integrals.
@@ -128,15 +128,10 @@ def compute(resolution: str) -> FigureData:
         extrapolation=unevenness_note(system, f)))
 
 
-def band_axis(ax, centres) -> None:
-    """Log frequency axis labelled with the nominal third-octave centres."""
-    from ..conventions import nominal_band_centre
-
+def band_frequency_axis(ax, centres) -> None:
+    """Log band-centre axis with its label and grid (the force figures 12 and 16)."""
     ax.set_xscale("log")
-    ticks = centres[::3]
-    ax.set_xticks(ticks)
-    ax.set_xticklabels([f"{nominal_band_centre(c):g}" for c in ticks], fontsize=8)
-    ax.minorticks_off()
+    band_axis(ax, centres)
     ax.set_xlabel("One-third octave band centre frequency [Hz]")
     ax.grid(True, which="major", alpha=0.3)
 
@@ -151,7 +146,7 @@ def plot(data, target) -> None:
         for i, axle in enumerate(AXLES):
             ax.plot(centres, a["force_level_db"][g, i], styles[axle], color="k", marker=".",
                     label=f"{axle} wheelset of the leading bogie")
-        band_axis(ax, centres)
+        band_frequency_axis(ax, centres)
         ax.set_ylabel("Contact force per wheel [dB re 1 N]")
         ax.set_title(f"({'ab'[g]}) {ground} ground")
         ax.legend(fontsize=8)

@@ -18,7 +18,7 @@ import numpy as np
 from .base import (FigureData, PaperFigure, Statement, close, metadata, new_axes_grid,
                    register)
 from .common import GROUNDS, PAPER_SPEED_M_S, system_for
-from .fig12 import (band_axis, band_grid, cached_compute, force_bands, input_caption,
+from .fig12 import (band_frequency_axis, band_grid, cached_compute, force_bands, input_caption,
                     unevenness_note)
 
 #: The two-rail models: name -> (unevenness correlation, wheelset roll inertia [kg m^2]).
@@ -128,7 +128,7 @@ def plot(data, target) -> None:
         for m, name in enumerate(MODELS):
             ax.plot(centres, a["level_difference_db"][g, m], styles[m][0], color=styles[m][1],
                     marker=".", lw=1.6, label=name.replace("J_w", "$J_w$") + " kg m$^2$")
-        band_axis(ax, centres)
+        band_frequency_axis(ax, centres)
         ax.set_ylabel("Level difference re nominal model [dB]")
         ax.set_title(f"({'ab'[g]}) {ground} ground")
         ax.legend(fontsize=8)
