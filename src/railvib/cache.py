@@ -26,6 +26,7 @@ from typing import Callable
 
 import numpy as np
 
+from ._files import write_atomically
 from ._version import __version__
 
 logger = logging.getLogger(__name__)
@@ -138,10 +139,7 @@ def cached_array(kind: str, content: dict, compute: Callable[[], np.ndarray]) ->
             logger.warning("cache: ignoring unreadable file %s (%s)", path, exc)
     value = compute()
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        temporary = path.with_name(f"{path.stem}.{os.getpid()}.tmp.npy")
-        np.save(temporary, value, allow_pickle=False)
-        os.replace(temporary, path)
+        write_atomically(path, lambda target: np.save(target, value, allow_pickle=False))
         logger.info("cache: saved %s (%.1f MB)", path, path.stat().st_size / 1e6)
     except OSError as exc:       # a read-only or full disk costs the cache, not the result
         logger.warning("cache: could not write %s (%s)", path, exc)

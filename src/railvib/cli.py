@@ -35,7 +35,6 @@ import math
 import os
 import shutil
 import sys
-import tempfile
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -44,6 +43,7 @@ from typing import Callable, Iterable, NamedTuple, Sequence
 import numpy as np
 
 from . import __version__
+from ._files import write_atomically
 from .plugins import KINDS, PluginLoadWarning, get_registry
 
 logger = logging.getLogger(__name__)
@@ -114,22 +114,6 @@ def _cli_logging(verbosity: int):
         package_logger.setLevel(previous_level)
 
 
-def _write_atomically(path: Path, write: Callable[[Path], None]) -> None:
-    """Write a file through a temporary file in the same folder, so no half-written file stays."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(handle)
-    try:
-        write(Path(temporary))
-        umask = os.umask(0)  # mkstemp makes the file private; give it the usual permissions
-        os.umask(umask)
-        os.chmod(temporary, 0o666 & ~umask)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-
-
 def _write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence[object]],
                comments: Sequence[str] = ()) -> None:
     def write(target: Path) -> None:
@@ -140,7 +124,7 @@ def _write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence[object
             writer.writerow(header)
             writer.writerows(rows)
 
-    _write_atomically(path, write)
+    write_atomically(path, write)
 
 
 # --- railvib plugins ------------------------------------------------------------------------
@@ -425,7 +409,7 @@ def write_ground_summary(summary: GroundSummary, folder: Path, *, provenance: st
                    (*comments, "phase velocity empty below the cut-on of a mode"))
         written.append(path)
         path = folder / "rayleigh_dispersion.png"
-        _write_atomically(path, lambda target: _plot_dispersion(summary, target))
+        write_atomically(path, lambda target: _plot_dispersion(summary, target))
         written.append(path)
     path = folder / "surface_compliance.csv"
     _write_csv(path, ("kr_rad_m", "frequency_hz", "re_G_m3_N", "im_G_m3_N", "abs_G_m3_N"),
@@ -559,7 +543,7 @@ def _run_ground_summary(args: argparse.Namespace) -> int:
     if args.output is not None:
         written = write_ground_summary(summary, args.output, provenance=f"ground: {origin}")
         scenario_path = args.output / "scenario.toml"
-        _write_atomically(scenario_path,
+        write_atomically(scenario_path,
                           lambda target: target.write_text(scenario.to_toml(), encoding="utf-8"))
         written.append(scenario_path)
         print()

@@ -66,7 +66,7 @@ def _limit_blas_threads() -> None:
 
 
 def _call(index: int):
-    return index, _task(index)
+    return _task(index)
 
 
 def ordered_map(task: Callable[[int], object], count: int, *, workers: int | None = None
@@ -102,7 +102,6 @@ def ordered_map(task: Callable[[int], object], count: int, *, workers: int | Non
         context = multiprocessing.get_context("fork")
         with context.Pool(workers, initializer=_limit_blas_threads) as pool:
             logger.debug("running %d pieces on %d worker processes", count, workers)
-            for _, result in pool.imap(_call, range(count)):
-                yield result
+            yield from pool.imap(_call, range(count))
     finally:
         _task = None

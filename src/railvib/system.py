@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from . import moving
+from .interface.base import DerivedInterface
 from .plugins import get_registry
 from .scenario import (BUILDER_KEYS, MODEL_SECTIONS, Scenario, ScenarioError,
                        default_scenario, load_scenario)
@@ -40,7 +41,7 @@ CRITICAL_SPEED_FRACTION = 0.7
 PASSBY_RAIL_RULE = {"panels": 6, "nodes": 6}
 
 
-class TabulatedGround:
+class TabulatedGround(DerivedInterface):
     """The ground of a system for the moving-frame kernels: a strip table with bounded tails.
 
     Inside its box the :class:`~railvib.interface.StripTable` interpolates. Moving-frame
@@ -65,26 +66,6 @@ class TabulatedGround:
         self.interface = interface
         self.kx_max = float(table.grid.kx_max)
         self.omega_max = float(table.grid.omega_max)
-
-    @property
-    def soil(self):
-        return self.interface.soil
-
-    @property
-    def n_strips(self) -> int:
-        return self.interface.n_strips
-
-    @property
-    def width(self) -> float:
-        return self.interface.width
-
-    @property
-    def strip_width(self) -> float:
-        return self.interface.strip_width
-
-    @property
-    def strip_centres(self) -> np.ndarray:
-        return self.interface.strip_centres
 
     def _clamped(self, kx, w_hat):
         kx, w_hat = np.broadcast_arrays(np.asarray(kx, dtype=float),
@@ -206,7 +187,7 @@ class System:
                 and current.omega_max >= omega_exc + speed * kx_max):
             return
         table = StripTable.build(self.interface, kx_max=kx_max, omega_max=omega_exc,
-                                 speed_max=speed, progress=progress or False)
+                                 speed_max=speed, progress=progress)
         self._ground = TabulatedGround(table, self.interface)
 
     def _require(self, *names: str) -> None:
@@ -336,15 +317,11 @@ class System:
                                             self._slowest_wave_speed(), points_per_octave)
         self.ensure_table(omega.max(), speed, progress)
         frequencies = bands.frequency_hz.ravel()
-        key = ("bank", speed, tuple(y), tuple(frequencies), tuple(omega))
-        bank = self._cache.get(key)
-        if bank is None:
-            bank = self._disk_cached(
-                "transfer-bank", {"speed": speed, "receivers": y, "frequencies": frequencies,
-                                  "omega": omega},
-                lambda: pb.transfer_bank(self.track, self.ground, frequencies, omega, speed, y,
-                                         progress))
-            self._cache[key] = bank
+        bank = self._cached(
+            "transfer-bank", {"speed": speed, "receivers": y, "frequencies": frequencies,
+                              "omega": omega},
+            lambda: pb.transfer_bank(self.track, self.ground, frequencies, omega, speed, y,
+                                     progress))
         contact = self.contact_forces(omega / (2.0 * np.pi), speed,
                                       rail_receptance=self._rail_receptance(omega, speed,
                                                                             progress))
@@ -364,25 +341,30 @@ class System:
         """Moving-frame rail receptances between the train's contacts (cached)."""
         positions = np.asarray(self.train.axle_positions, dtype=float)
         omega = np.asarray(omega, dtype=float)
-        key = ("rail", speed, tuple(positions), tuple(omega))
-        value = self._cache.get(key)
-        if value is None:
-            value = self._disk_cached(
-                "rail-receptance", {"speed": speed, "positions": positions, "omega": omega,
-                                    "rule": PASSBY_RAIL_RULE},
-                lambda: _blockwise_rail_receptance(self.track, self.ground, omega, speed,
-                                                   positions, progress))
-            self._cache[key] = value
-        return value
+        return self._cached(
+            "rail-receptance", {"speed": speed, "positions": positions, "omega": omega,
+                                "rule": PASSBY_RAIL_RULE},
+            lambda: _blockwise_rail_receptance(self.track, self.ground, omega, speed,
+                                               positions, progress))
+
+    def _cached(self, kind: str, content: dict, compute):
+        """``compute()`` kept on the system and on disk, for the system's ground and track.
+
+        ``content`` is what the result depends on besides the ground and the track (which
+        are fixed for a system and shared by its :meth:`with_models` variants). On disk the
+        key also holds the scenario's ground, interface and track sections, the model classes
+        and the ground table's grid; so only while the soil, interface and track are the ones
+        :func:`build` made from those sections: a hand-assembled system or one whose models
+        were swapped computes afresh (and keeps the result in memory only).
+        """
+        from .cache import cache_key
+
+        memory_key = (kind, cache_key(kind, content))
+        if memory_key not in self._cache:
+            self._cache[memory_key] = self._disk_cached(kind, content, compute)
+        return self._cache[memory_key]
 
     def _disk_cached(self, kind: str, content: dict, compute):
-        """``compute()`` through the disk cache, keyed by the ground and track as well.
-
-        Only while the soil, interface and track are the ones :func:`build` made from the
-        scenario's sections (the key holds those sections, the model classes and the ground
-        table's grid); a hand-assembled system or one whose models were swapped computes
-        afresh.
-        """
         built = self._built_models
         ground = self._ground
         own_ground = ground is self.interface or (isinstance(ground, TabulatedGround)
@@ -437,7 +419,7 @@ def _blockwise_rail_receptance(track, ground, omega, speed, positions, progress=
         return interaction.rail_receptance_matrix(track, ground, omega[edges[i]:edges[i + 1]],
                                                   speed, positions, **PASSBY_RAIL_RULE)
 
-    results = ordered_map(block, blocks, workers=1 if blocks == 1 else None)
+    results = ordered_map(block, blocks)
     if progress is not None:
         results = progress(results, total=blocks, desc="rail receptances")
     return np.concatenate(list(results), axis=0)

@@ -13,6 +13,7 @@ import pytest
 
 import railvib
 from railvib import cli, plugins, presets
+from railvib._files import write_atomically
 from railvib.soil import SoilModel
 
 STIFFNESS = 4.0e7  # [N/m^3] of the constant-compliance test ground
@@ -467,7 +468,7 @@ def test_written_files_have_the_usual_permissions(tmp_path):
     import os
 
     target = tmp_path / "result.csv"
-    cli._write_atomically(target, lambda path: path.write_text("data"))
+    write_atomically(target, lambda path: path.write_text("data"))
     umask = os.umask(0)
     os.umask(umask)
     assert target.read_text() == "data"
@@ -482,5 +483,5 @@ def test_failed_write_leaves_no_file(tmp_path):
         raise RuntimeError("disk full")
 
     with pytest.raises(RuntimeError):
-        cli._write_atomically(target, write)
+        write_atomically(target, write)
     assert list(tmp_path.iterdir()) == []

@@ -6,13 +6,13 @@ import contextlib
 import json
 import logging
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Mapping
 
 import numpy as np
 
+from .._files import write_atomically
 from .._version import __version__
 from ..validation import check_positive
 
@@ -49,7 +49,7 @@ class FigureData:
         path = Path(path)
         payload = {name: np.asarray(value) for name, value in self.arrays.items()}
         payload["_metadata"] = np.array(json.dumps(dict(self.metadata), default=str))
-        _atomic(path, lambda target: np.savez_compressed(target, **payload))
+        write_atomically(path, lambda target: np.savez_compressed(target, **payload))
         return path
 
     @classmethod
@@ -58,22 +58,6 @@ class FigureData:
             arrays = {k: data[k] for k in data.files if k != "_metadata"}
             metadata = json.loads(str(data["_metadata"])) if "_metadata" in data.files else {}
         return cls(number=int(metadata.get("figure", 0)), arrays=arrays, metadata=metadata)
-
-
-def _atomic(path: Path, write: Callable[[Path], None]) -> None:
-    """Write through a temporary file in the same folder, so no half-written file remains."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        write(Path(tmp))
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 #: What a :class:`Statement` record says of railvib's result: the tests hold ("agrees"), at
@@ -148,7 +132,7 @@ class PaperFigure:
         stem = f"figure_{self.number:02d}"
         data_path = data.save(folder / f"{stem}.npz")
         png = folder / f"{stem}.png"
-        _atomic(png, lambda target: self.plot(data, target))
+        write_atomically(png, lambda target: self.plot(data, target))
         logger.info("figure %d written to %s", self.number, png)
         return [data_path, png]
 

@@ -58,3 +58,26 @@ class InterfaceModel(ABC):
     @abstractmethod
     def receiver_transfer(self, kx, omega, y) -> np.ndarray:
         """Transfer from strip forces to receivers at ``y``, shape ``(..., ny, Ns)`` [m^2/N]."""
+
+
+class DerivedInterface(InterfaceModel):
+    """An interface computed from another one (a table of it, a bounded view of a table).
+
+    Its soil and strip geometry are those of the interface it derives from, kept in
+    ``self.interface``; subclasses provide ``strip_flexibility`` and ``receiver_transfer``.
+    """
+
+    interface: InterfaceModel
+
+    @property
+    def soil(self):
+        """The ground model of the underlying interface."""
+        return self.interface.soil
+
+    @property
+    def n_strips(self) -> int:
+        return self.interface.n_strips
+
+    @property
+    def width(self) -> float:
+        return self.interface.width

@@ -25,7 +25,6 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
-import os
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -33,11 +32,12 @@ from pathlib import Path
 import numpy as np
 from scipy import ndimage
 
+from .._files import write_atomically
 from .._version import __version__
 from ..cache import cache_directory, caching_disabled, source_fingerprint
 from ..parallel import ordered_map
 from ..validation import check_positive
-from .base import InterfaceModel
+from .base import DerivedInterface
 from .strips import StripInterface, check_kx_omega, toeplitz_symmetric
 
 logger = logging.getLogger(__name__)
@@ -226,7 +226,7 @@ class TableGrid:
         return {name: float(value) for name, value in asdict(self).items()}
 
 
-class StripTable(InterfaceModel):
+class StripTable(DerivedInterface):
     """Tabulated strip flexibility of a :class:`StripInterface`; same contract, faster.
 
     Build with :meth:`build` (or :meth:`StripInterface.tabulate`). ``strip_flexibility`` and
@@ -257,19 +257,6 @@ class StripTable(InterfaceModel):
             np.stack([ndimage.spline_filter(part(columns[..., m]), order=3, mode="nearest")
                       for m in range(interface.n_strips)], axis=-1)
             for part in (np.real, np.imag)]
-
-    # -- InterfaceModel-like surface ---------------------------------------------------------
-    @property
-    def soil(self):
-        return self.interface.soil
-
-    @property
-    def n_strips(self) -> int:
-        return self.interface.n_strips
-
-    @property
-    def width(self) -> float:
-        return self.interface.width
 
     @property
     def nbytes(self) -> int:
@@ -419,12 +406,8 @@ class StripTable(InterfaceModel):
 
     def save(self, path) -> Path:
         """Write the table as ``.npz`` (atomically: a temporary file, then renamed)."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        temporary = path.with_name(path.name + f".{os.getpid()}.tmp.npz")
-        np.savez(temporary, columns=self.columns,
-                 grid=json.dumps(self.grid.to_dict()),
-                 interface=json.dumps(self.interface.to_dict()), version=__version__)
-        os.replace(temporary, path)
+        path = write_atomically(path, lambda target: np.savez(
+            target, columns=self.columns, grid=json.dumps(self.grid.to_dict()),
+            interface=json.dumps(self.interface.to_dict()), version=__version__))
         logger.info("StripTable: saved %s (%.1f MB)", path, path.stat().st_size / 1e6)
         return path
