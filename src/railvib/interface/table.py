@@ -25,6 +25,7 @@ from __future__ import annotations
 import logging
 import time
 from dataclasses import asdict, dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy import ndimage
@@ -186,10 +187,9 @@ class TableGrid:
 
     @property
     def row_frequencies(self) -> np.ndarray:
-        """``w_r`` of the rows [rad/s] (row 0 is ``w = 0+``), by inverting the row map."""
-        top = self.omega_max * 1.5 + 10 * self.omega_floor
-        omega = np.concatenate([[0.0], np.geomspace(1e-6 * self.omega_floor, top, 400_000)])
-        return np.interp(np.arange(self.n_rows), self.row_coordinate(omega), omega)
+        """``w_r`` of the rows [rad/s] (row 0 is ``w = 0+``), by inverting the row map
+        (computed once per grid: every receiver-table row and body-table row asks)."""
+        return _row_frequencies(self).copy()
 
     def _reach(self):
         return self.kx_max * np.exp(3 * self.row_step + 3 * self.static_step)
@@ -200,11 +200,9 @@ class TableGrid:
         return int(np.ceil(self.column_coordinate(self._reach(), 0.0))) + 3
 
     def column_slowness(self) -> np.ndarray:
-        """Scaled slowness ``p_i`` of the columns [s/m], by inverting the column map."""
-        x_top = np.arcsinh(self.kx_max * 10.0 / self.omega_floor / self.slowness_low)
-        x = np.linspace(0.0, x_top, 400_001)
-        x_nodes = np.interp(np.arange(self.n_columns), self._column_coordinate_of_x(x), x)
-        return self.slowness_low * np.sinh(x_nodes)
+        """Scaled slowness ``p_i`` of the columns [s/m], by inverting the column map
+        (computed once per grid)."""
+        return _column_slowness(self).copy()
 
     def columns_needed(self, row_frequency) -> int:
         """Columns of one row that valid queries can reach (the rest is padding)."""
@@ -221,6 +219,22 @@ class TableGrid:
 
     def to_dict(self) -> dict:
         return {name: float(value) for name, value in asdict(self).items()}
+
+
+@lru_cache(maxsize=16)
+def _row_frequencies(grid: TableGrid) -> np.ndarray:
+    top = grid.omega_max * 1.5 + 10 * grid.omega_floor
+    omega = np.concatenate([[0.0], np.geomspace(1e-6 * grid.omega_floor, top, 400_000)])
+    return np.interp(np.arange(grid.n_rows), grid.row_coordinate(omega), omega)
+
+
+@lru_cache(maxsize=16)
+def _column_slowness(grid: TableGrid) -> np.ndarray:
+    # the inverse of the column map on 400 001 points costs ~40 ms: once per grid, not per row
+    x_top = np.arcsinh(grid.kx_max * 10.0 / grid.omega_floor / grid.slowness_low)
+    x = np.linspace(0.0, x_top, 400_001)
+    x_nodes = np.interp(np.arange(grid.n_columns), grid._column_coordinate_of_x(x), x)
+    return grid.slowness_low * np.sinh(x_nodes)
 
 
 class StripTable(DerivedInterface):
