@@ -34,6 +34,7 @@ __all__ = [
     "PanelGrid",
     "strip_weights",
     "asymptote_integral",
+    "ky_grid_floor",
     "panel_breakpoints",
     "ky_grid",
     "gauss_panels",
@@ -212,10 +213,24 @@ def strip_weights(ky: ArrayLike, half_width: float, separations: ArrayLike
     return sinc[:, None] * np.cos(ky[:, None] * separations[None, :])
 
 
+def _k0_integrals(c, q, cubic=False):
+    """``S(c)`` and, with ``cubic``, ``T(c)`` (else ``None``) for broadcastable ``c`` and
+    ``q``: both from the one special function ``int_0^x K0`` (``scipy.special.iti0k0``)."""
+    c = np.asarray(c, dtype=float)
+    x = q * np.abs(c)
+    k0_integral = special.iti0k0(x)[1]
+    sign = np.sign(c)
+    s_value = sign * k0_integral / q
+    if not cubic:
+        return s_value, None
+    k0 = special.k0(np.where(x > 0, x, 1.0))
+    t_value = k0_integral / q**3 - np.where(x > 0, np.abs(c) * k0, 0.0) / q**2
+    return s_value, sign * t_value
+
+
 def _k0_integral(c, q):
     """``S(c) = int_0^inf sin(c t) / (t sqrt(q^2 + t^2)) dt = sign(c) int_0^|c| K0(q s) ds``."""
-    c = np.asarray(c, dtype=float)
-    return np.sign(c) * special.iti0k0(q * np.abs(c))[1] / q
+    return _k0_integrals(c, q)[0]
 
 
 def _k0_integral_q3(c, q):
@@ -224,11 +239,7 @@ def _k0_integral_q3(c, q):
     From ``S = I(q c) / q`` with ``I(x) = int_0^x K0``: ``T = I(q|c|)/q^3 - |c| K0(q|c|)/q^2``
     (times ``sign(c)``).
     """
-    c = np.asarray(c, dtype=float)
-    x = q * np.abs(c)
-    k0 = special.k0(np.where(x > 0, x, 1.0))
-    value = special.iti0k0(x)[1] / q**3 - np.where(x > 0, np.abs(c) * k0, 0.0) / q**2
-    return np.sign(c) * value
+    return _k0_integrals(c, q, cubic=True)[1]
 
 
 def asymptote_integral(a_coef: complex, b_coef: complex, kappa: float, kx: ArrayLike,
@@ -272,11 +283,18 @@ def asymptote_integral(a_coef: complex, b_coef: complex, kappa: float, kx: Array
     a = float(half_width)
     inside = np.where(np.isclose(b, a, rtol=1e-12, atol=0.0), 0.25, np.where(b < a, 0.5, 0.0))
     q = np.sqrt(kx**2 + kappa**2)[:, None]
-    s_sum = _k0_integral((a + b)[None, :], q) + _k0_integral((a - b)[None, :], q)
+    # S and T are odd in c, and the arguments a +- b repeat (strips 2a apart give
+    # |a - b_i| = |a + b_(i+1)|): the special functions once per distinct |c|
+    c = np.concatenate([a + b, a - b])
+    magnitude, where = np.unique(np.abs(c), return_inverse=True)
+    s_magnitude, t_magnitude = _k0_integrals(magnitude[None, :], q, cubic=d_coef != 0)
+    sign = np.sign(c)
+    s_both = sign * s_magnitude[:, where]
+    s_sum = s_both[:, :b.size] + s_both[:, b.size:]
     result = a_coef * inside[None, :] / a + b_coef * s_sum / (2.0 * np.pi * a)
     if d_coef != 0:
-        t_sum = _k0_integral_q3((a + b)[None, :], q) + _k0_integral_q3((a - b)[None, :], q)
-        result = result + d_coef * t_sum / (2.0 * np.pi * a)
+        t_both = sign * t_magnitude[:, where]
+        result = result + d_coef * (t_both[:, :b.size] + t_both[:, b.size:]) / (2.0 * np.pi * a)
     return result
 
 
@@ -346,6 +364,28 @@ def panel_breakpoints(start: float, stop: float, *, k_low: float, k_high: float,
             k = stop
         edges.append(k)
     return np.asarray(edges)
+
+
+def ky_grid_floor(omega: float, scales: WaveScales, *, half_width: float,
+                  max_separation: float, kx_floor: float, settings: QuadratureSettings
+                  ) -> float | None:
+    """The wavenumber floor :func:`ky_grid` would use, or ``None`` where it cannot bind.
+
+    Every panel width of the rule is at least ``m k_low`` with
+    ``m = min(pole_rel, static_ratio)`` and ``k_low = |omega| / fastest``, while the floor
+    width is ``m k_floor`` with ``k_floor <= k_low``: at ``omega > 0`` the floor only acts
+    where it exceeds the oscillation cap ``h_cap``. Where it does not, the grid is the same
+    for every ``kx_floor`` (callers use this to share one grid between calls).
+    """
+    omega = abs(float(omega))
+    k_low = omega / scales.fastest
+    reach = max(scales.layer_wavenumber, 1.0 / half_width)
+    k_floor = min(x for x in (k_low, kx_floor, reach) if x > 0)
+    h_cap = np.pi / (max_separation + half_width) / settings.oscillation_panels
+    smallest = min(0.5 * scales.loss_factor / settings.pole_panels, settings.static_ratio)
+    if k_low > 0 and smallest * k_floor <= h_cap:
+        return None
+    return float(k_floor)
 
 
 def ky_grid(omega: float, scales: WaveScales, *, half_width: float, max_separation: float,

@@ -8,7 +8,7 @@ surface compliance, with the high-wavenumber asymptote integrated in closed form
 from __future__ import annotations
 
 import logging
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Callable, NamedTuple
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -17,20 +17,81 @@ from ..soil.base import SoilModel
 from ..validation import as_finite_array, check_integer, check_positive
 from .base import EqualStripInterface, check_kx_omega, toeplitz_symmetric  # noqa: F401
 from .quadrature import (QuadratureSettings, WaveScales, asymptote_integral, ky_grid,
-                         panel_breakpoints, soil_wave_scales, strip_weights)
+                         ky_grid_floor, panel_breakpoints, soil_wave_scales, strip_weights)
 
 if TYPE_CHECKING:
     from .table import StripTable
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["StripInterface", "toeplitz_symmetric", "check_kx_omega"]
+__all__ = ["StripInterface", "toeplitz_symmetric", "check_kx_omega", "radial_quadrature"]
 
 #: Largest number of (kx, ky) pairs evaluated at once (bounds the memory of one block).
 _BLOCK_PAIRS = 1 << 21
 
 #: Points per panel of the 1-D ``kr`` grid on which ``G`` is splined (see ``interpolate_kr``).
 _KR_POINTS_PER_PANEL = 16
+
+#: Frequencies whose quadrature state a :class:`StripInterface` keeps (oldest dropped first).
+_STATES_KEPT = 8
+
+
+class _FrequencyState(NamedTuple):
+    """The ``kx``-independent part of one frequency's ky quadrature."""
+
+    grid: object
+    kappa: float
+    a_coef: complex
+    b_coef: complex
+    d_coef: complex
+    weights: np.ndarray
+    remainder: Callable
+    splines: dict
+
+
+def radial_quadrature(function, kx, ky, weights) -> np.ndarray:
+    """The ky quadrature of a function of ``kr = sqrt(kx^2 + ky^2)`` at every ``kx``.
+
+    ``out[i, s] = sum_j function(sqrt(kx[i]^2 + ky[j]^2)) * weights[j, s]``.
+
+    Parameters
+    ----------
+    function : callable
+        ``function(kr)`` of a 2-D array ``kr`` [rad/m], complex values of the same shape
+        (e.g. a :class:`scipy.interpolate.CubicSpline`); evaluated in blocks of at most
+        :data:`_BLOCK_PAIRS` values, one row per ``kx``.
+    kx : ndarray, shape (nkx,)
+        Longitudinal wavenumbers [rad/m].
+    ky : ndarray, shape (nky,)
+        Quadrature nodes [rad/m], increasing.
+    weights : ndarray of float, shape (nky, nsep)
+        Real quadrature weights times the strip and distance weights.
+
+    Returns
+    -------
+    ndarray of complex, shape (nkx, nsep)
+
+    Notes
+    -----
+    Rows run along ``ky``, so consecutive ``kr`` fall in the same or the next knot interval,
+    where the interval search of scipy's :class:`~scipy.interpolate.PPoly` starts;
+    ``sqrt(kx^2 + ky^2)`` instead of :func:`numpy.hypot` (which guards against an overflow
+    no wavenumber reaches, at twice the cost); the real and imaginary parts are two real
+    columns of one real matrix product (``weights`` cast to complex would cost four times
+    the flops).
+    """
+    kx = np.asarray(kx, dtype=float)
+    ky_squared = np.asarray(ky, dtype=float) ** 2
+    weights_rows = np.ascontiguousarray(np.asarray(weights, dtype=float).T)   # (nsep, nky)
+    out = np.empty((kx.size, weights_rows.shape[0]), dtype=complex)
+    block = max(1, _BLOCK_PAIRS // max(ky_squared.size, 1))
+    for start in range(0, kx.size, block):
+        rows = kx[start:start + block]
+        kr = np.sqrt(rows[:, None] ** 2 + ky_squared[None, :])
+        values = np.ascontiguousarray(function(kr), dtype=complex)
+        parts = values.view(float).reshape(rows.size, ky_squared.size, 2)
+        out[start:start + block] = np.matmul(weights_rows, parts).view(complex)[..., 0]
+    return out
 
 
 class StripInterface(EqualStripInterface):
@@ -183,33 +244,63 @@ class StripInterface(EqualStripInterface):
     def _at_frequency(self, kx, omega, separations):
         """``(nkx, nsep)`` line flexibilities at one frequency ``omega >= 0``."""
         positive = kx[kx > 0]
-        grid, kappa = self.quadrature_grid(
-            omega, max_separation=float(separations.max(initial=0.0)),
-            kx_floor=float(positive.min()) if positive.size else np.inf)
+        kx_floor = float(positive.min()) if positive.size else np.inf
+        state = self._frequency_state(omega, separations, kx_floor)
+        result = asymptote_integral(state.a_coef, state.b_coef, state.kappa, kx,
+                                    0.5 * self.strip_width, separations, state.d_coef)
+        nodes = state.grid.nodes
+        interpolate = self.interpolate_kr
+        if interpolate is None:
+            interpolate = kx.size * nodes.size > self.kr_threshold
+        if interpolate:
+            spline = self._remainder_spline(state, omega, kx, kx_floor)
+            return result + radial_quadrature(spline, kx, nodes, state.weights)
+        block = max(1, _BLOCK_PAIRS // nodes.size)
+        for start in range(0, kx.size, block):
+            kr = np.hypot(kx[start:start + block, None], nodes[None, :])
+            result[start:start + block] += state.remainder(kr) @ state.weights
+        return result
+
+    def _frequency_state(self, omega, separations, kx_floor):
+        """What one frequency's quadrature needs whatever its ``kx``: the ky grid, the
+        asymptote and its weights (kept for the last few frequencies: a receiver-table row
+        asks for the same frequency several times, a few ``kx`` each time)."""
+        max_separation = float(separations.max(initial=0.0))
+        half_width = 0.5 * self.strip_width
+        # the grid depends on the smallest kx only where its panel floor binds (see
+        # ky_grid_floor); elsewhere one state serves every call at this frequency
+        floor = ky_grid_floor(omega, self.wave_scales, half_width=half_width,
+                              max_separation=max_separation, kx_floor=kx_floor,
+                              settings=self.quadrature)
+        key = (float(omega), separations.tobytes(), floor, self.quadrature, self.wave_scales)
+        cache = self.__dict__.setdefault("_states", {})
+        state = cache.get(key)
+        if state is not None:
+            return state
+        grid, kappa = self.quadrature_grid(omega, max_separation=max_separation,
+                                           kx_floor=kx_floor)
         a_coef, b_coef = (np.asarray(c).item() for c in
                           self.soil.high_wavenumber_asymptote(omega))
-        half_width = 0.5 * self.strip_width
         weights = strip_weights(grid.nodes, half_width, separations) * (grid.weights / np.pi)[
             :, None]
         d_coef = self._cubic_coefficient(omega, a_coef, b_coef, kappa, grid)
-        result = asymptote_integral(a_coef, b_coef, kappa, kx, half_width, separations, d_coef)
+        soil = self.soil
 
-        def remainder_exact(kr):
+        def remainder(kr):
             q2 = kr**2 + kappa**2
-            return (self.soil.surface_compliance(kr, omega) - a_coef - b_coef / np.sqrt(q2)
+            return (soil.surface_compliance(kr, omega) - a_coef - b_coef / np.sqrt(q2)
                     - d_coef / q2**1.5)
 
-        remainder = remainder_exact
-        interpolate = self.interpolate_kr
-        if interpolate is None:
-            interpolate = kx.size * grid.nodes.size > self.kr_threshold
-        if interpolate:
-            remainder = self._remainder_spline(remainder_exact, omega, kx, grid)
-        block = max(1, _BLOCK_PAIRS // grid.nodes.size)
-        for start in range(0, kx.size, block):
-            kr = np.hypot(kx[start:start + block, None], grid.nodes[None, :])
-            result[start:start + block] += remainder(kr) @ weights
-        return result
+        state = _FrequencyState(grid, kappa, a_coef, b_coef, d_coef, weights, remainder, {})
+        if len(cache) >= _STATES_KEPT:
+            cache.pop(next(iter(cache)))
+        cache[key] = state
+        return state
+
+    def __getstate__(self):
+        state = self.__dict__.copy()
+        state.pop("_states", None)     # a cache of closures and splines, rebuilt on demand
+        return state
 
     def _cubic_coefficient(self, omega, a_coef, b_coef, kappa, grid):
         """``D`` such that ``G - A - B/q - D/q^3`` (``q^2 = kr^2 + kappa^2``) is ``O(kr**-5)``.
@@ -225,25 +316,40 @@ class StripInterface(EqualStripInterface):
         c_coef = (g_end - a_coef - b_coef / k_end) * k_end**3
         return c_coef + 0.5 * b_coef * kappa**2
 
-    def _remainder_spline(self, remainder, omega, kx, grid):
-        """A cubic spline of ``remainder(kr)`` over every ``kr`` the ky quadrature visits.
+    def _remainder_spline(self, state, omega, kx, kx_floor):
+        """A cubic spline of the remainder ``G - asymptote`` over every ``kr`` the ky
+        quadrature visits.
 
         The nodes follow the same panel rule as the ky grid (pole band, quasi-static growth)
         with :data:`_KR_POINTS_PER_PANEL` points per panel, so that every feature of ``G`` is
-        sampled at least as finely as the quadrature integrates it.
+        sampled at least as finely as the quadrature integrates it. At ``omega > 0`` the
+        spline spans ``kr`` from 0 to a length that doubles as needed (kept in the
+        frequency's state: the calls of one receiver-table row share it, and a call's
+        result does not depend on the calls before it); at ``omega = 0`` it starts at the
+        smallest ``kx``, whose ``1 / kr`` cusp sets the panel floor.
         """
         scales, settings = self.wave_scales, self.quadrature
         k_low = omega / scales.fastest
         k_high = 1.25 * omega / scales.slowest
-        start = float(kx.min())
-        stop = float(np.hypot(kx.max(), grid.breakpoints[-1]))
-        positive = kx[kx > 0]
-        k_floor = min(x for x in (k_low, float(positive.min()) if positive.size else np.inf,
-                                  stop) if x > 0)
-        edges = panel_breakpoints(start, stop * (1 + 1e-12), k_low=k_low, k_high=k_high,
+        k_end = float(state.grid.breakpoints[-1])
+        stop = float(np.hypot(kx.max(), k_end))
+        if k_low > 0:
+            length = k_end * 2.0 ** max(0, int(np.ceil(np.log2(stop / k_end))))
+            spline = state.splines.get(length)
+            if spline is not None:
+                return spline
+            start, k_floor = 0.0, k_low
+        else:
+            start = float(kx.min())
+            k_floor = min(x for x in (kx_floor, stop) if x > 0)
+            length = stop
+        edges = panel_breakpoints(start, length * (1 + 1e-12), k_low=k_low, k_high=k_high,
                                   loss_factor=scales.loss_factor, k_floor=k_floor,
                                   h_cap=np.inf, settings=settings)
         fractions = np.arange(_KR_POINTS_PER_PANEL) / _KR_POINTS_PER_PANEL
         nodes = np.append((edges[:-1, None] + np.diff(edges)[:, None] * fractions).ravel(),
                           edges[-1])
-        return CubicSpline(nodes, remainder(nodes))
+        spline = CubicSpline(nodes, state.remainder(nodes))
+        if k_low > 0:
+            state.splines[length] = spline
+        return spline
