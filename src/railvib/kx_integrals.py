@@ -201,12 +201,16 @@ def kx_quadrature(omega: ArrayLike, speed: float, breakpoints: ArrayLike | None 
 #: Node spacing of the tabulated spherical Bessel functions below the recurrence range.
 _BESSEL_STEP = 1e-3
 
+#: Points interpolated at once below the recurrence range (their coefficients fit in cache).
+_BESSEL_BLOCK = 8192
+
 
 @lru_cache(maxsize=8)
 def _bessel_table(order: int) -> np.ndarray:
     """Cubic Hermite pieces of ``j_n``, ``n < order``, on ``[i h, (i + 1) h]`` up to
     ``order + 2``: ``j_n(z) = c0 + t (c1 + t (c2 + t c3))`` with ``t = z / h - i``; shape
-    ``(4, order, pieces)``, from ``scipy``'s ``j_n`` and ``j_n'`` at the nodes."""
+    ``(pieces, 4, order)`` (one piece's 4 x order coefficients contiguous, so that a lookup
+    gathers whole rows), from ``scipy``'s ``j_n`` and ``j_n'`` at the nodes."""
     from scipy.special import spherical_jn
 
     z = np.arange(int(np.ceil((order + 2) / _BESSEL_STEP)) + 2) * _BESSEL_STEP
@@ -214,8 +218,8 @@ def _bessel_table(order: int) -> np.ndarray:
     value = spherical_jn(n, z[:, None])
     slope = spherical_jn(n, z[:, None], derivative=True) * _BESSEL_STEP
     v0, v1, s0, s1 = value[:-1], value[1:], slope[:-1], slope[1:]
-    pieces = np.stack([v0, s0, 3 * (v1 - v0) - 2 * s0 - s1, 2 * (v0 - v1) + s0 + s1])
-    return np.ascontiguousarray(pieces.transpose(0, 2, 1))             # (4, order, pieces)
+    pieces = np.stack([v0, s0, 3 * (v1 - v0) - 2 * s0 - s1, 2 * (v0 - v1) + s0 + s1], axis=1)
+    return np.ascontiguousarray(pieces)                                # (pieces, 4, order)
 
 
 def _spherical_bessel_orders(order: int, z) -> np.ndarray:
@@ -229,27 +233,31 @@ def _spherical_bessel_orders(order: int, z) -> np.ndarray:
     """
     z = np.asarray(z, dtype=float)
     flat = z.reshape(-1)
-    out = np.empty((order, flat.size))         # order-major: each order is contiguous
+    out = np.empty((flat.size, order))
     large = flat >= order + 2
     if np.any(large):
         zl = flat[large]
-        recurrence = np.empty((order, zl.size))
+        recurrence = np.empty((order, zl.size))        # order-major: each order contiguous
         sin, cos = np.sin(zl), np.cos(zl)
-        recurrence[0] = sin / zl
+        inverse = 1.0 / zl
+        recurrence[0] = sin * inverse
         if order > 1:
-            recurrence[1] = (recurrence[0] - cos) / zl
+            recurrence[1] = (recurrence[0] - cos) * inverse
         for n in range(1, order - 1):
-            recurrence[n + 1] = (2 * n + 1) / zl * recurrence[n] - recurrence[n - 1]
-        out[:, large] = recurrence
-    small = ~large
-    if np.any(small):
+            recurrence[n + 1] = (2 * n + 1) * inverse * recurrence[n] - recurrence[n - 1]
+        out[large] = recurrence.T
+    small = np.flatnonzero(~large)
+    if small.size:
         pieces = _bessel_table(order)
-        position = flat[small] / _BESSEL_STEP
-        index = np.minimum(position.astype(np.intp), pieces.shape[2] - 1)
-        t = position - index
-        c = pieces[:, :, index]                                        # (4, order, m)
-        out[:, small] = ((c[3] * t + c[2]) * t + c[1]) * t + c[0]
-    return np.moveaxis(out.reshape((order,) + z.shape), 0, -1)
+        # in blocks that stay in the processor's cache (3 times faster than one pass)
+        for start in range(0, small.size, _BESSEL_BLOCK):
+            where = small[start:start + _BESSEL_BLOCK]
+            position = flat[where] / _BESSEL_STEP
+            index = np.minimum(position.astype(np.intp), pieces.shape[0] - 1)
+            t = (position - index)[:, None]
+            c = pieces[index]                                          # (m, 4, order)
+            out[where] = ((c[:, 3] * t + c[:, 2]) * t + c[:, 1]) * t + c[:, 0]
+    return out.reshape(z.shape + (order,))
 
 
 def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances: ArrayLike
@@ -298,16 +306,19 @@ def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances
     # G_even/odd = sum over even/odd n of i^n j_n(h |d|) c_n.
     magnitudes, which = np.unique(np.abs(d), return_inverse=True)
     signs = np.sign(d)[None, None, :, None]
-    weighted = coefficients * (2.0 * q.panel_half)[..., None, None]              # (nw,np,N,Q)
-    power = (1j ** n)
-    even, odd = n % 2 == 0, n % 2 == 1
+    weighted = (coefficients * (2.0 * q.panel_half)[..., None, None]
+                * (1j ** n)[:, None])                                           # (nw,np,N,Q)
     result = np.empty((nw, d.size, f.shape[-1]), dtype=complex)
-    step = max(1, int(4e6 // max(1, q.panel_half.shape[1] * magnitudes.size * order)))
+    step = max(1, int(5e5 // max(1, q.panel_half.shape[1] * magnitudes.size * order)))
     for start in range(0, nw, step):     # frequency chunks bound the Bessel array's memory
         rows = slice(start, start + step)
         bessel = _spherical_bessel_orders(order, q.panel_half[rows, :, None] * magnitudes)
-        parts = [np.einsum("wpun,n,wpnq->wpuq", bessel[..., sel], power[sel],
-                           weighted[rows][:, :, sel]) for sel in (even, odd)]
+        # sum over n order by order: a real j_n times a complex c_n (an einsum would
+        # cast the Bessel array to complex and loop without BLAS)
+        parts = [0.0, 0.0]
+        for m in range(order):
+            parts[m % 2] = parts[m % 2] + (bessel[..., m, None]
+                                           * weighted[rows][:, :, None, m, :])
         per_offset = parts[0][:, :, which] + signs * parts[1][:, :, which]      # (c,np,D,Q)
         phase = np.exp(1j * q.panel_mid[rows, :, None] * d)                       # (c,np,D)
         result[rows] = np.einsum("wpd,wpdq->wdq", phase, per_offset)
