@@ -290,6 +290,43 @@ def test_the_numbers_do_not_depend_on_the_process_a_point_ran_in(membrane_base, 
                                atol=SAME_DB)
 
 
+def test_one_group_is_split_over_the_workers_with_the_same_numbers(membrane_base, tmp_path,
+                                                                    monkeypatch):
+    """One group of four speeds on two local processes: the fastest point here (it builds
+    the tables), the other three in two interleaved parts on the pool, reading the tables
+    from the disk cache; every number as in one process."""
+    monkeypatch.setenv("RAILVIB_CACHE_DIR", str(tmp_path / "cache"))
+    axes = {"run.speed_m_s": [40.0, 50.0, 60.0, 70.0]}
+    pooled_tasks = []
+    on_pool = run._on_pool
+
+    def recording_pool(tasks, options, workers):
+        pooled_tasks.extend(tasks)
+        return on_pool(tasks, options, workers)
+
+    monkeypatch.setattr(run, "_on_pool", recording_pool)
+    pooled = railvib.sweep(membrane_base, axes, workers=2, **QUADRATURE)
+    assert [[index for index, _ in task.points] for task in pooled_tasks] == [[2, 0], [1]]
+    assert all(task.speeds == (70.0, 60.0, 50.0, 40.0) for task in pooled_tasks)
+    monkeypatch.setenv("RAILVIB_CACHE_DIR", str(tmp_path / "other-cache"))
+    here = railvib.sweep(membrane_base, axes, workers=1, **QUADRATURE)
+    for name in ("level_total_db", "level_dynamic_db", "level_quasi_static_db"):
+        np.testing.assert_allclose(pooled[name], here[name], rtol=0, atol=SAME_DB)
+
+
+def test_groups_are_split_only_where_workers_would_idle(monkeypatch):
+    task = run.GroupTask(speeds=(3.0, 2.0, 1.0), points=((0, {}), (1, {}), (2, {})))
+    other = run.GroupTask(speeds=(5.0,), points=((3, {}),))
+    heads, tails = run.split_groups([task], 2)
+    assert [h.points for h in heads] == [((0, {}),)]
+    assert [t.points for t in tails] == [((1, {}),), ((2, {}),)]
+    assert all(t.speeds == task.speeds for t in heads + tails)
+    assert run.split_groups([task, other], 2) == ([], [task, other])     # one group a worker
+    assert run.split_groups([other], 2) == ([], [other])                 # nothing to split
+    monkeypatch.setenv("RAILVIB_NO_CACHE", "1")                          # no cache to share
+    assert run.split_groups([task], 2) == ([], [task])
+
+
 def test_a_failing_group_stops_a_pooled_sweep_with_its_error(membrane_base, monkeypatch):
     def broken_group(task, options):
         raise ValueError(f"group of point {task.points[0][0]} broke")

@@ -7,7 +7,9 @@ runs its points fastest first with :meth:`~railvib.System.with_models` and
 :meth:`~railvib.System.passby`, which share the system's pipeline: its tables serve every
 point. Since the tables are sized for the whole group's speeds, also when a resumed sweep
 computes only some of its points, a point's numbers depend only on its group, never on where
-or after what it ran.
+or after what it ran. With fewer groups than local workers a group is split
+(:func:`split_groups`): its first point builds the tables with every worker, then parts of
+the rest run side by side on the pool and read the tables from the disk cache.
 
 Each finished point travels back as a small payload (its band mean squares and what was
 warned), through a queue, as soon as it is done: the caller stores it and shows progress per
@@ -38,7 +40,7 @@ from .plan import critical_speed_messages, railvib_identity, recording_critical_
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["GroupTask", "run_group", "execute"]
+__all__ = ["GroupTask", "run_group", "execute", "split_groups"]
 
 @dataclass(frozen=True)
 class GroupTask:
@@ -332,9 +334,57 @@ def execute(tasks: Sequence[GroupTask], options: dict, *, client=None, workers=N
     if client is not None:
         return _on_dask(tasks, options, client)
     count = _local_workers(workers)
-    if count == 1 or len(tasks) == 1 or not _fork_available():
+    if count == 1 or not _fork_available():
+        return _in_process(tasks, options, count)
+    heads, tails = split_groups(tasks, count)
+    if heads:
+        return _heads_then_pool(heads, tails, options, count)
+    if len(tasks) == 1:
         return _in_process(tasks, options, count)
     return _on_pool(tasks, options, count)
+
+
+def split_groups(tasks: Sequence[GroupTask], workers: int
+                 ) -> tuple[list[GroupTask], list[GroupTask]]:
+    """Fewer groups than workers: each group's first point, then the rest in ``workers``
+    interleaved parts per group.
+
+    The first point (the fastest) builds the group's tables with every worker behind it;
+    the parts then read them from the disk cache and run side by side. Each part keeps the
+    whole group's ``speeds``, so that its tables, and its numbers, are the group's. Returns
+    ``([], tasks)`` where splitting would not help: at least as many groups as workers, no
+    group with more than one point, or no disk cache to share the tables through.
+
+    Parameters
+    ----------
+    tasks : sequence of GroupTask
+    workers : int
+
+    Returns
+    -------
+    heads, tails : list of GroupTask
+    """
+    from ..cache import default_cache
+
+    if (len(tasks) >= workers or all(len(task.points) < 2 for task in tasks)
+            or not default_cache().enabled):
+        return [], list(tasks)
+    heads, tails = [], []
+    for task in tasks:
+        heads.append(GroupTask(task.speeds, task.points[:1]))
+        rest = task.points[1:]
+        # interleaved (points are fastest first): the parts get alike mixes of speeds
+        tails += [GroupTask(task.speeds, rest[part::workers])
+                  for part in range(min(workers, len(rest)))]
+    return heads, tails
+
+
+def _heads_then_pool(heads, tails, options, workers) -> Iterator[dict]:
+    yield from _in_process(heads, options, workers)
+    if len(tails) == 1:
+        yield from _in_process(tails, options, workers)
+    elif tails:
+        yield from _on_pool(tails, options, workers)
 
 
 def iterate_with_progress(items: Iterable, progress, total: int, desc: str) -> Iterable:
