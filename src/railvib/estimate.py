@@ -239,7 +239,7 @@ def estimate_passby(system, *, bands: tuple[float, float] | None = None, receive
 #: nominal system is assembled a layer above this module; ``tests/unit/test_estimate.py``
 #: recomputes it from the default scenario (a change of the grids that moves it by more than
 #: 1 % fails there, with the new value to write here).
-NOMINAL_WORK = 5.5747e8
+NOMINAL_WORK = 2.6443e8
 
 
 def available_memory_bytes() -> int | None:

@@ -296,3 +296,57 @@ def test_kr_spline_agrees_with_exact_soil_calls():
 
 def relative_to_diagonal(values, reference):
     return (np.abs(values - reference) / np.abs(reference[..., :1])).max()
+
+
+# -- the Filon rule of the ky quadrature ----------------------------------------------------
+
+
+def test_line_weights_integrate_the_oscillation_exactly():
+    """A smooth R against sinc(ky a) cos(ky b) for distances up to 32 m: the Filon panels
+    (wide against the period 2 pi / b) give the integral of an independent adaptive rule to
+    1e-9 of the b = 0 value (measured 7e-11: the 8-node interpolant of R / ky on panels
+    25 % wide; 40 panels instead of 16 give 1e-12)."""
+    from scipy import integrate
+
+    from railvib.interface.quadrature import QuadratureSettings, gauss_panels, line_weights
+
+    def remainder(ky):
+        return 1.0 / (1.0 + ky**2) ** 2 + 0.3 * np.exp(-0.2 * ky)
+
+    a, end = 0.2, 40.0
+    separations = np.array([0.0, 0.3, 2.8, 8.0, 16.0, 32.0])
+    edges = np.concatenate([np.linspace(0.0, 1.0, 9), np.geomspace(1.25, end, 16)])
+    grid = gauss_panels(edges, 8)._replace(oscillatory_from=1.0)
+    weights = line_weights(grid, a, separations)
+    got = remainder(grid.nodes) @ weights
+    for value, b in zip(got, separations):
+        pieces = np.linspace(0.0, end, 2001)
+        expected = sum(integrate.quad(lambda k: remainder(k) * np.sinc(k * a / np.pi)
+                                      * np.cos(k * b), lo, hi, epsabs=0, epsrel=1e-13)[0]
+                       for lo, hi in zip(pieces[:-1], pieces[1:])) / np.pi
+        assert abs(value - expected) <= 1e-9 * abs(got[0])
+    # the same panels without the Filon rule cannot integrate the far distances
+    gauss = remainder(grid.nodes) @ line_weights(grid._replace(oscillatory_from=np.inf), a,
+                                                 separations)
+    assert abs(gauss[-1] - got[-1]) > 1e-3 * abs(got[0])
+    assert QuadratureSettings().filon
+
+
+@pytest.mark.parametrize("frequency_hz", [12.0, 100.0, 250.0])
+def test_the_filon_rule_matches_a_finer_gauss_rule_with_fewer_nodes(frequency_hz):
+    """Receivers at 8, 16 and 32 m: the default (Filon) grid within 1e-4 of each receiver's
+    largest value of the Gauss rule refined 4 times (measured 5e-10, 5e-6, 8e-5), with at
+    least three times fewer nodes than the default Gauss rule."""
+    soil = soft_ground()
+    y = np.array([8.0, 16.0, 32.0])
+    kx, omega = np.array([0.0, 0.05, 0.3, 1.0, 2.0, 5.0]), 2 * np.pi * frequency_hz
+    filon = StripInterface(soil, 8, 3.2)
+    gauss = StripInterface(soil, 8, 3.2, quadrature=QuadratureSettings(filon=False))
+    reference = StripInterface(soil, 8, 3.2,
+                               quadrature=QuadratureSettings(filon=False).refined(4.0))
+    expected = reference.receiver_transfer(kx, omega, y)
+    scale = np.abs(expected).max(axis=(0, 2), keepdims=True)
+    assert (np.abs(filon.receiver_transfer(kx, omega, y) - expected) / scale).max() < 1e-4
+    nodes = [i.quadrature_grid(omega, max_separation=33.6)[0].nodes.size
+             for i in (filon, gauss)]
+    assert 3 * nodes[0] <= nodes[1]

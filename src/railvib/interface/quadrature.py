@@ -33,6 +33,7 @@ __all__ = [
     "WaveScales",
     "PanelGrid",
     "strip_weights",
+    "line_weights",
     "asymptote_integral",
     "ky_grid_floor",
     "panel_breakpoints",
@@ -139,13 +140,19 @@ class QuadratureSettings:
         (``h = static_ratio * k``), where ``G`` is quasi-static and smooth.
     oscillation_panels : float
         Panels per half period ``pi / (b_max + Delta / 2)`` of the strip and distance
-        weights: bounds every panel width.
+        weights: bounds the panel widths of the Gauss rule (with ``filon``, only in the pole
+        band).
     tail : float
         The grid ends at ``tail * max(layer wavenumber, 2 / Delta) + pole_tail * k_high``
         with ``k_high = 1.25 |omega| / slowest``; the remainder beyond decays like
         ``ky**-4``.
     pole_tail : float
         See ``tail``.
+    filon : bool
+        Above the pole band integrate the oscillation of the strip and distance weights
+        exactly (a Filon rule, :func:`line_weights`), on panels sized by ``static_ratio``
+        alone; ``False``: Gauss-Legendre panels no wider than the oscillation allows
+        everywhere (the reference rule, several times more nodes for distant receivers).
     """
 
     order: int = 8
@@ -154,6 +161,7 @@ class QuadratureSettings:
     oscillation_panels: float = 0.5
     tail: float = 8.0
     pole_tail: float = 4.0
+    filon: bool = True
 
     def __post_init__(self):
         check_integer("QuadratureSettings.order", self.order, minimum=2)
@@ -161,6 +169,9 @@ class QuadratureSettings:
             check_positive(f"QuadratureSettings.{name}", getattr(self, name))
         if self.tail <= 1.0:
             raise ValueError(f"QuadratureSettings.tail must be > 1 (got {self.tail!r})")
+        if self.filon not in (True, False):
+            raise ValueError(f"QuadratureSettings.filon must be True or False (got "
+                             f"{self.filon!r})")
 
     def refined(self, factor: float = 2.0) -> "QuadratureSettings":
         """The same settings with every resolution multiplied by ``factor`` (tail by sqrt)."""
@@ -168,7 +179,8 @@ class QuadratureSettings:
                                   static_ratio=self.static_ratio / factor,
                                   oscillation_panels=self.oscillation_panels * factor,
                                   tail=self.tail * np.sqrt(factor),
-                                  pole_tail=self.pole_tail * np.sqrt(factor))
+                                  pole_tail=self.pole_tail * np.sqrt(factor),
+                                  filon=self.filon)
 
 
 class PanelGrid(NamedTuple):
@@ -182,11 +194,16 @@ class PanelGrid(NamedTuple):
         Gauss-Legendre nodes [rad/m].
     weights : ndarray, shape (npanel * order,)
         Quadrature weights [rad/m].
+    oscillatory_from : float
+        Panels starting at or above this wavenumber [rad/m] are wider than the oscillation
+        of the weights allows the Gauss rule: :func:`line_weights` integrates them with the
+        Filon rule (``inf``: none).
     """
 
     breakpoints: NDArray[np.float64]
     nodes: NDArray[np.float64]
     weights: NDArray[np.float64]
+    oscillatory_from: float = np.inf
 
 
 def strip_weights(ky: ArrayLike, half_width: float, separations: ArrayLike
@@ -211,6 +228,60 @@ def strip_weights(ky: ArrayLike, half_width: float, separations: ArrayLike
     separations = np.asarray(separations, dtype=float)
     sinc = np.sinc(ky * half_width / np.pi)
     return sinc[:, None] * np.cos(ky[:, None] * separations[None, :])
+
+
+def line_weights(grid: PanelGrid, half_width: float, separations: ArrayLike
+                 ) -> NDArray[np.float64]:
+    """Weights of the line integral ``(1/pi) int_0^end R(ky) sinc(ky a) cos(ky b) dky``.
+
+    ``sum_j R(ky_j) W[j, s]`` approximates the integral for a smooth ``R`` given at the
+    grid's nodes. On panels below ``grid.oscillatory_from`` ``W`` is the Gauss rule times
+    :func:`strip_weights`. Above it (a panel ``ky = m + h x``, ``|x| <= 1``, no longer
+    short against the period ``2 pi / (a + b)``) the oscillation is integrated exactly:
+    ``sinc(ky a) cos(ky b) = [sin(ky (a + b)) + sin(ky (a - b))] / (2 a ky)``, the smooth
+    ``R / ky`` is replaced by its interpolant through the Gauss nodes,
+    ``sum_n c_n P_n(x)`` with ``c_n = (2n + 1)/2 sum_j w_j P_n(x_j) R_j / ky_j``, and
+    ``int_-1^1 P_n(x) sin((m + h x) c) dx = Im[exp(i m c) 2 i^n j_n(h c)]``.
+
+    Parameters
+    ----------
+    grid : PanelGrid
+        Its nodes are Gauss-Legendre nodes of one order on every panel.
+    half_width : float
+        ``a = Delta / 2`` [m].
+    separations : array_like, shape (nsep,)
+        Distances ``b`` [m].
+
+    Returns
+    -------
+    ndarray of float, shape (nky, nsep) [rad/m]
+    """
+    from scipy.special import eval_legendre, spherical_jn
+
+    b = np.abs(np.asarray(separations, dtype=float).ravel())
+    a = float(half_width)
+    weights = strip_weights(grid.nodes, a, b) * (grid.weights / np.pi)[:, None]
+    edges = np.asarray(grid.breakpoints, dtype=float)
+    panels = np.flatnonzero(edges[:-1] >= grid.oscillatory_from)
+    if panels.size == 0:
+        return weights
+    order = grid.nodes.size // (edges.size - 1)
+    x, w = np.polynomial.legendre.leggauss(order)
+    n = np.arange(order)
+    projector = (n + 0.5)[:, None] * eval_legendre(n[:, None], x[None, :]) * w   # (N, Nj)
+    mid = 0.5 * (edges[panels] + edges[panels + 1])
+    half = 0.5 * (edges[panels + 1] - edges[panels])
+    c = np.concatenate([a + b, a - b])                                           # (2 nsep,)
+    # j_n(h c) = sign(c)^n j_n(h |c|)
+    bessel = spherical_jn(n[None, None, :], (half[:, None] * np.abs(c))[..., None])
+    bessel = bessel * np.where(c < 0, -1.0, 1.0)[None, :, None] ** n
+    moments = np.imag(np.exp(1j * mid[:, None] * c)[..., None] * 2.0 * (1j ** n) * bessel)
+    moments = moments[:, :b.size] + moments[:, b.size:]                          # (np, nsep, N)
+    nodes = grid.nodes.reshape(-1, order)[panels]                                # (np, Nj)
+    filon = (np.einsum("psn,nj->pjs", moments, projector)
+             * (half / (2.0 * a * np.pi))[:, None, None] / nodes[..., None])
+    weights.reshape(-1, order, b.size)[panels] = filon
+    return weights
 
 
 def _k0_integrals(c, q, cubic=False):
@@ -318,7 +389,8 @@ def gauss_panels(breakpoints: ArrayLike, order: int) -> PanelGrid:
 
 def panel_breakpoints(start: float, stop: float, *, k_low: float, k_high: float,
                       loss_factor: float, k_floor: float, h_cap: float,
-                      settings: QuadratureSettings) -> NDArray[np.float64]:
+                      settings: QuadratureSettings, cap_until: float = np.inf
+                      ) -> NDArray[np.float64]:
     """Panel edges from ``start`` to ``stop`` with widths adapted to the ground's features.
 
     The width at position ``k`` is
@@ -327,8 +399,8 @@ def panel_breakpoints(start: float, stop: float, *, k_low: float, k_high: float,
       (a pole at ``kp`` has half width ``(eta / 2) kp``; in ky at fixed kx a pole is never
       narrower than in kr, so the same rule serves both);
     * ``static_ratio * k`` above it (quasi-static, smooth on the scale of ``k`` itself);
-    * never more than ``h_cap`` (oscillations of the weights) nor less than
-      ``min(eta / 2 / pole_panels, static_ratio) * k_floor``.
+    * never more than ``h_cap`` (oscillations of the weights) for panels starting below
+      ``cap_until``, nor less than ``min(eta / 2 / pole_panels, static_ratio) * k_floor``.
 
     Parameters
     ----------
@@ -343,6 +415,8 @@ def panel_breakpoints(start: float, stop: float, *, k_low: float, k_high: float,
     h_cap : float
         Largest panel width [rad/m].
     settings : QuadratureSettings
+    cap_until : float
+        Panels starting at or above it ignore ``h_cap`` [rad/m].
 
     Returns
     -------
@@ -358,12 +432,18 @@ def panel_breakpoints(start: float, stop: float, *, k_low: float, k_high: float,
             h = pole_rel * max(k, k_low)
         else:
             h = max(settings.static_ratio * k, pole_rel * k_high)
-        h = max(min(h, h_cap), h_min)
+        if k < cap_until:
+            h = min(h, h_cap)
+        h = max(h, h_min)
         k = min(k + h, stop)
         if stop - k < 0.25 * h:  # avoid a sliver panel at the end
             k = stop
         edges.append(k)
     return np.asarray(edges)
+
+
+#: The Filon rule of :func:`ky_grid` starts at this multiple of ``|omega| / c_slowest``.
+_FILON_FROM = 2.0
 
 
 def ky_grid_floor(omega: float, scales: WaveScales, *, half_width: float,
@@ -424,7 +504,14 @@ def ky_grid(omega: float, scales: WaveScales, *, half_width: float, max_separati
         stop = settings.tail * reach + settings.pole_tail * k_high
     h_cap = np.pi / (max_separation + half_width) / settings.oscillation_panels
     k_floor = min(x for x in (k_low, kx_floor, reach) if x > 0)
+    # from twice the slowest wave's wavenumber the Filon rule integrates the weights'
+    # oscillation exactly: the remainder is smooth on the scale of ky there (and ky > 0
+    # keeps R / ky smooth). Starting it at the pole band's edge 1.25 omega / c instead
+    # left the slowest pole's tail on wide panels: 1e-3 instead of 8e-5 at 32 m, 250 Hz.
+    oscillatory_from = (_FILON_FROM * omega / scales.slowest
+                        if settings.filon and omega > 0 else np.inf)
     edges = panel_breakpoints(0.0, stop, k_low=k_low, k_high=k_high,
                               loss_factor=scales.loss_factor, k_floor=k_floor, h_cap=h_cap,
-                              settings=settings)
-    return gauss_panels(edges, settings.order), kappa
+                              settings=settings, cap_until=oscillatory_from)
+    return gauss_panels(edges, settings.order)._replace(
+        oscillatory_from=oscillatory_from), kappa

@@ -17,7 +17,7 @@ from ..soil.base import SoilModel
 from ..validation import as_finite_array, check_integer, check_positive
 from .base import EqualStripInterface, check_kx_omega, toeplitz_symmetric  # noqa: F401
 from .quadrature import (QuadratureSettings, WaveScales, asymptote_integral, ky_grid,
-                         ky_grid_floor, panel_breakpoints, soil_wave_scales, strip_weights)
+                         ky_grid_floor, line_weights, panel_breakpoints, soil_wave_scales)
 
 if TYPE_CHECKING:
     from .table import StripTable
@@ -174,7 +174,7 @@ class StripInterface(EqualStripInterface):
                 "quadrature": {"order": q.order, "pole_panels": q.pole_panels,
                                "static_ratio": q.static_ratio,
                                "oscillation_panels": q.oscillation_panels, "tail": q.tail,
-                               "pole_tail": q.pole_tail},
+                               "pole_tail": q.pole_tail, "filon": q.filon},
                 "wave_scales": [float(v) for v in self.wave_scales]}
 
     def __repr__(self) -> str:
@@ -281,8 +281,7 @@ class StripInterface(EqualStripInterface):
                                            kx_floor=kx_floor)
         a_coef, b_coef = (np.asarray(c).item() for c in
                           self.soil.high_wavenumber_asymptote(omega))
-        weights = strip_weights(grid.nodes, half_width, separations) * (grid.weights / np.pi)[
-            :, None]
+        weights = line_weights(grid, half_width, separations)
         d_coef = self._cubic_coefficient(omega, a_coef, b_coef, kappa, grid)
         soil = self.soil
 
