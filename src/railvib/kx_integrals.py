@@ -260,6 +260,25 @@ def _spherical_bessel_orders(order: int, z) -> np.ndarray:
     return out.reshape(z.shape + (order,))
 
 
+#: Terms of the power series of ``j_n(z)`` for ``z <= 1`` (the next is below 3e-16 of the
+#: first).
+_SERIES_TERMS = 8
+
+
+@lru_cache(maxsize=8)
+def _series_matrix(order: int) -> np.ndarray:
+    """``A[n, n + 2k] = (-1)^k / (2^k k! (2n + 2k + 1)!!)``: ``j_n(z) = sum_m A[n, m] z^m``
+    for ``n < order`` (``_SERIES_TERMS`` terms), shape ``(order, order + 2 K - 1)``."""
+    terms = _SERIES_TERMS
+    out = np.zeros((order, order + 2 * terms - 1))
+    for n in range(order):
+        value = 1.0 / np.prod(np.arange(2 * n + 1, 0, -2, dtype=float))    # 1 / (2n+1)!!
+        for k in range(terms):
+            out[n, n + 2 * k] = value
+            value *= -1.0 / (2 * (k + 1) * (2 * n + 2 * k + 3))
+    return out
+
+
 def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances: ArrayLike
                           ) -> NDArray[np.complex128]:
     """``int f(kx) exp(i kx d) dkx`` for many offsets ``d``, the oscillation integrated exactly.
@@ -305,23 +324,43 @@ def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances
     # panel integral = 2 h exp(i m d) [G_even(|d|) + sgn(d) G_odd(|d|)] with
     # G_even/odd = sum over even/odd n of i^n j_n(h |d|) c_n.
     magnitudes, which = np.unique(np.abs(d), return_inverse=True)
-    signs = np.sign(d)[None, None, :, None]
+    negative = d < 0
     weighted = (coefficients * (2.0 * q.panel_half)[..., None, None]
                 * (1j ** n)[:, None])                                           # (nw,np,N,Q)
     result = np.empty((nw, d.size, f.shape[-1]), dtype=complex)
     step = max(1, int(5e5 // max(1, q.panel_half.shape[1] * magnitudes.size * order)))
+    reach = max(float(magnitudes[-1]), 1e-300)
+    # most panels are narrow (fitted to the poles): h |d| <= 1 for every offset there, where
+    # the power series of j_n turns the sum over n into a polynomial in |d| / max |d|
+    narrow = q.panel_half * reach <= 1.0                                            # (nw, np)
+    series = _series_matrix(order)                                         # (N, 2K + N - 1)
+    powers = (magnitudes / reach)[:, None] ** np.arange(series.shape[1])        # (U, M)
     for start in range(0, nw, step):     # frequency chunks bound the Bessel array's memory
         rows = slice(start, start + step)
-        bessel = _spherical_bessel_orders(order, q.panel_half[rows, :, None] * magnitudes)
-        # sum over n order by order: a real j_n times a complex c_n (an einsum would
-        # cast the Bessel array to complex and loop without BLAS)
-        parts = [0.0, 0.0]
-        for m in range(order):
-            parts[m % 2] = parts[m % 2] + (bessel[..., m, None]
-                                           * weighted[rows][:, :, None, m, :])
-        per_offset = parts[0][:, :, which] + signs * parts[1][:, :, which]      # (c,np,D,Q)
-        phase = np.exp(1j * q.panel_mid[rows, :, None] * d)                       # (c,np,D)
-        result[rows] = np.einsum("wpd,wpdq->wdq", phase, per_offset)
+        chunk, where = weighted[rows], narrow[rows]
+        parts = [np.empty(chunk.shape[:2] + (magnitudes.size, chunk.shape[-1]), complex)
+                 for _ in range(2)]
+        if np.any(where):
+            scale = (q.panel_half[rows][where] * reach)[:, None] ** np.arange(series.shape[1])
+            beta = np.einsum("rnq,nm->rmq", chunk[where], series) * scale[..., None]
+            for parity in (0, 1):
+                parts[parity][where] = np.einsum("rmq,um->ruq", beta[:, parity::2],
+                                                 powers[:, parity::2])
+        wide = ~where
+        if np.any(wide):
+            bessel = _spherical_bessel_orders(order, q.panel_half[rows][wide][:, None]
+                                              * magnitudes)                 # (r, U, N)
+            # sum over n order by order: a real j_n times a complex c_n (an einsum would
+            # cast the Bessel array to complex and loop without BLAS)
+            sums = [0.0, 0.0]
+            for m in range(order):
+                sums[m % 2] = sums[m % 2] + bessel[..., m, None] * chunk[wide][:, None, m, :]
+            parts[0][wide], parts[1][wide] = sums
+        # +|d| and -|d| share the phase up to conjugation: exp(i m |d|) once per magnitude
+        phase = np.exp(1j * q.panel_mid[rows, :, None] * magnitudes)              # (c,np,U)
+        plus = np.einsum("wpu,wpuq->wuq", phase, parts[0] + parts[1])
+        minus = np.einsum("wpu,wpuq->wuq", np.conj(phase), parts[0] - parts[1])
+        result[rows] = np.where(negative[None, :, None], minus[:, which], plus[:, which])
     # Tails: ~ kx^-4 beyond kx_max (beam bending dominates the rail receptance there), so
     # int_K^inf f exp(+-i k d) dk = T0 * 3 E_4(-+i K d), T0 = int_K^inf f dk from the mapped
     # Gauss nodes (E_4(0) = 1/3).

@@ -244,6 +244,9 @@ def test_quadrature_rule_integrates_known_functions():
     # to 40 m (6 periods per unit of kx) on panels up to ~25 rad/m long
     q = kx_quadrature([10.0], 5.0, [[0.7, -2.0, 3.0, 10.0, -10.0, 40.0, -40.0]], kx_max=200.0)
     d = np.array([0.0, 2.7, -19.0, 40.0])
+    # both kinds of panel: narrow ones (h |d| <= 1, the power series of j_n) and wide ones
+    narrow = q.panel_half * np.abs(d).max() <= 1.0
+    assert narrow.any() and (~narrow).any()
     values = (1 / (q.nodes ** 2 + c ** 2) ** 2)[..., None]
     got = oscillatory_integrals(q, values, d)[0, :, 0]
     expected = np.pi * (1 + c * np.abs(d)) * np.exp(-c * np.abs(d)) / (2 * c ** 3)
@@ -282,6 +285,18 @@ def test_spherical_bessel_orders_match_scipy(order):
     # series cancellation grows with the order: ~1e-13 at 8, ~5e-11 at 16 (see docstring)
     tolerance = {4: 1e-14, 8: 1e-13, 16: 1e-10, 24: 1e-15}[order]
     assert np.abs(_spherical_bessel_orders(order, z) - expected).max() <= tolerance
+
+
+def test_the_power_series_of_the_narrow_panels_matches_scipy():
+    """``j_n(z) = sum_m A[n, m] z^m`` for ``z <= 1`` (the Filon rule's narrow panels)."""
+    from scipy.special import spherical_jn
+
+    from railvib.kx_integrals import _series_matrix
+
+    z = np.linspace(0.0, 1.0, 1001)
+    series = _series_matrix(8)
+    got = (z[:, None] ** np.arange(series.shape[1])) @ series.T
+    assert np.abs(got - spherical_jn(np.arange(8), z[:, None])).max() <= 5e-15
 
 
 def test_exponential_integral_4_against_rotated_contour_quadrature():
