@@ -85,3 +85,33 @@ def test_sweep_speeds_warm(benchmark, sweep_cache, monkeypatch, tmp_path):
     railvib.sweep(base, axes, **options)          # (fills the cache if run alone)
     dataset = _timed_sweep(benchmark, base, axes, options, tmp_path / "store")
     assert np.all(np.isfinite(dataset["level_total_db"]))
+
+
+def test_sweep_100_speeds_after_the_tables(benchmark, sweep_cache, tmp_path, monkeypatch):
+    """The nominal case at 100 speeds from 100 to 20 m/s with ``railvib.sweep`` once the
+    speed-independent tables exist (issue 9: "100 speeds in under 2 minutes after the
+    tables"): an untimed sweep at 100 m/s builds them, then the timed one runs its fastest
+    point here and the other 99 on the local process pool (railvib.sweeps.run.split_groups).
+    ``extra_info``: ``speeds`` and ``seconds_per_speed``."""
+    monkeypatch.setenv("RAILVIB_CACHE_DIR", str(sweep_cache if benchmark.disabled
+                                                else tmp_path / "cache"))
+    base = railvib.load_scenario("nominal-soft")
+    options = {}
+    speeds = np.linspace(100.0, 20.0, 100)
+    if benchmark.disabled:
+        # as a plain check three speeds of the other sweeps' table (4-16 Hz, coarse, up to
+        # 250 km/h): the split and its reuse of the cache
+        base, _, options = _problem(benchmark)
+        speeds = np.array([250 / 3.6, 60.0, 50.0])
+    import warnings
+
+    with warnings.catch_warnings():          # the fastest speeds are near critical
+        warnings.simplefilter("ignore", railvib.CriticalSpeedWarning)
+        railvib.sweep(base, {"run.speed_m_s": [float(speeds[0])]}, **options)
+        dataset = benchmark.pedantic(
+            railvib.sweep, (base, {"run.speed_m_s": [float(v) for v in speeds]}),
+            dict(options, store=tmp_path / "store"), rounds=1, iterations=1)
+    benchmark.extra_info.update(speeds=int(speeds.size))
+    if not benchmark.disabled:
+        benchmark.extra_info["seconds_per_speed"] = benchmark.stats.stats.mean / speeds.size
+    assert np.all(np.isfinite(dataset["level_total_db"]))
