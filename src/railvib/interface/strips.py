@@ -57,8 +57,10 @@ def radial_quadrature(function, kx, ky, weights) -> np.ndarray:
     Parameters
     ----------
     function : callable
-        ``function(kr)`` of a 2-D array ``kr`` [rad/m], complex values of the same shape
-        (e.g. a :class:`scipy.interpolate.CubicSpline`); evaluated in blocks of at most
+        ``function(kr)`` of a 2-D array ``kr`` [rad/m]: complex values of the same shape, or
+        real ones of shape ``kr.shape + (2,)`` (the real and imaginary parts, e.g. a
+        :class:`scipy.interpolate.CubicSpline` of both: a real spline of two columns
+        evaluates in 80 % of the time of a complex one); evaluated in blocks of at most
         :data:`_BLOCK_PAIRS` values, one row per ``kx``.
     kx : ndarray, shape (nkx,)
         Longitudinal wavenumbers [rad/m].
@@ -88,8 +90,10 @@ def radial_quadrature(function, kx, ky, weights) -> np.ndarray:
     for start in range(0, kx.size, block):
         rows = kx[start:start + block]
         kr = np.sqrt(rows[:, None] ** 2 + ky_squared[None, :])
-        values = np.ascontiguousarray(function(kr), dtype=complex)
-        parts = values.view(float).reshape(rows.size, ky_squared.size, 2)
+        values = function(kr)
+        if np.iscomplexobj(values):
+            values = np.ascontiguousarray(values).view(float)
+        parts = np.asarray(values, dtype=float).reshape(rows.size, ky_squared.size, 2)
         out[start:start + block] = np.matmul(weights_rows, parts).view(complex)[..., 0]
     return out
 
@@ -317,7 +321,8 @@ class StripInterface(EqualStripInterface):
 
     def _remainder_spline(self, state, omega, kx, kx_floor):
         """A cubic spline of the remainder ``G - asymptote`` over every ``kr`` the ky
-        quadrature visits.
+        quadrature visits (its real and imaginary parts as two columns: values of shape
+        ``kr.shape + (2,)``).
 
         The nodes follow the same panel rule as the ky grid (pole band, quasi-static growth)
         with :data:`_KR_POINTS_PER_PANEL` points per panel, so that every feature of ``G`` is
@@ -348,7 +353,8 @@ class StripInterface(EqualStripInterface):
         fractions = np.arange(_KR_POINTS_PER_PANEL) / _KR_POINTS_PER_PANEL
         nodes = np.append((edges[:-1, None] + np.diff(edges)[:, None] * fractions).ravel(),
                           edges[-1])
-        spline = CubicSpline(nodes, state.remainder(nodes))
+        values = state.remainder(nodes)
+        spline = CubicSpline(nodes, np.stack([values.real, values.imag], axis=-1))
         if k_low > 0:
             state.splines[length] = spline
         return spline
