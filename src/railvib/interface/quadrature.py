@@ -256,15 +256,23 @@ def line_weights(grid: PanelGrid, half_width: float, separations: ArrayLike
     -------
     ndarray of float, shape (nky, nsep) [rad/m]
     """
-    from scipy.special import eval_legendre, spherical_jn
-
     b = np.abs(np.asarray(separations, dtype=float).ravel())
     a = float(half_width)
-    weights = strip_weights(grid.nodes, a, b) * (grid.weights / np.pi)[:, None]
+    weights = strip_weights(grid.nodes, a, b) * grid.weights[:, None]
     edges = np.asarray(grid.breakpoints, dtype=float)
     panels = np.flatnonzero(edges[:-1] >= grid.oscillatory_from)
-    if panels.size == 0:
-        return weights
+    if panels.size:
+        weights.reshape(-1, grid.nodes.size // (edges.size - 1), b.size)[panels] = (
+            _filon_panel_weights(grid, panels, a, b))
+    # the inverse transform over ky >= 0 of an even function: (1/pi) int_0^inf
+    return weights / np.pi
+
+
+def _filon_panel_weights(grid, panels, a, b):
+    """The Filon weights (without the ``1/pi``) of ``panels``, shape (np, Nj, nsep)."""
+    from scipy.special import eval_legendre, spherical_jn
+
+    edges = np.asarray(grid.breakpoints, dtype=float)
     order = grid.nodes.size // (edges.size - 1)
     x, w = np.polynomial.legendre.leggauss(order)
     n = np.arange(order)
@@ -278,10 +286,8 @@ def line_weights(grid: PanelGrid, half_width: float, separations: ArrayLike
     moments = np.imag(np.exp(1j * mid[:, None] * c)[..., None] * 2.0 * (1j ** n) * bessel)
     moments = moments[:, :b.size] + moments[:, b.size:]                          # (np, nsep, N)
     nodes = grid.nodes.reshape(-1, order)[panels]                                # (np, Nj)
-    filon = (np.einsum("psn,nj->pjs", moments, projector)
-             * (half / (2.0 * a * np.pi))[:, None, None] / nodes[..., None])
-    weights.reshape(-1, order, b.size)[panels] = filon
-    return weights
+    return (np.einsum("psn,nj->pjs", moments, projector) * (half / (2.0 * a))[:, None, None]
+            / nodes[..., None])
 
 
 def _k0_integrals(c, q, cubic=False):
