@@ -113,5 +113,12 @@ def test_sweep_100_speeds_after_the_tables(benchmark, sweep_cache, tmp_path, mon
             dict(options, store=tmp_path / "store"), rounds=1, iterations=1)
     benchmark.extra_info.update(speeds=int(speeds.size))
     if not benchmark.disabled:
+        import resource
+
         benchmark.extra_info["seconds_per_speed"] = benchmark.stats.stats.mean / speeds.size
+        # peak resident memory of this process and of the largest forked sweep process
+        benchmark.extra_info["peak_memory_mib"] = (
+            resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)
+        benchmark.extra_info["peak_worker_memory_mib"] = (
+            resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0)
     assert np.all(np.isfinite(dataset["level_total_db"]))
