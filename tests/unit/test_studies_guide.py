@@ -2,12 +2,15 @@
 
 The marked Python blocks run in order in one namespace, as the user guide's do
 (test_user_guide_examples.py), with ``System.passby`` replaced by the synthetic stand-in of
-sweep_stand_in.py: they check that the documented calls, names and printed messages are
-railvib's, not the physics (which test_sweep.py checks).
+sweep_stand_in.py and ``System.prepare`` (the strip table the real pass-bys would read: one
+full-range table per ground of the example, ~13 s each) by a check of its arguments: they
+check that the documented calls, names and printed messages are railvib's, not the physics
+(which test_sweep.py checks, with its tables).
 """
 
 from __future__ import annotations
 
+import inspect
 from pathlib import Path
 
 import pytest
@@ -33,6 +36,12 @@ def test_the_examples_run_and_print_what_the_page_shows(monkeypatch, tmp_path):
     monkeypatch.chdir(tmp_path)              # an example writes study.nc
     monkeypatch.setattr(System, "passby",
                         lambda self, *args, **kwargs: synthetic_result(self.scenario))
+    signature = inspect.signature(System.prepare)
+
+    def prepare(self, *args, **kwargs):      # called as the real one takes it, builds nothing
+        signature.bind(self, *args, **kwargs)
+
+    monkeypatch.setattr(System, "prepare", prepare)
     _run_blocks([b for b in BLOCKS if b.language == "python" and b.mark == ""], BLOCKS)
     assert (tmp_path / "study.nc").exists()
 
