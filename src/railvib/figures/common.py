@@ -116,11 +116,33 @@ def leading_axle_force_levels(ground: str, resolution: str, *, track: str = "sin
     system = base.with_models(vehicle=vehicle_section(vehicle, roll_inertia),
                               unevenness={"model": "nominal", "correlation": correlation})
     low, high = PASSBY_RESOLUTION[resolution]["bands"]
-    contact = system.contact_forces(band_frequencies(low, high))
+    rail = _train_rail_receptance(ground, resolution, track, n_strips,
+                                  tuple(np.asarray(system.train.axle_positions, float).ravel()))
+    contact = system.contact_forces(band_frequencies(low, high), rail_receptance=rail)
     levels = force_band_levels(contact, system.unevenness, low, high)
     wheels = system.track.n_rails
     mean_square = levels.mean_square[:, :wheels].mean(axis=1)
     return levels.centres, 10.0 * np.log10(mean_square)
+
+
+@lru_cache(maxsize=64)
+def _train_rail_receptance(ground: str, resolution: str, track: str, n_strips: int,
+                           positions: tuple) -> np.ndarray:
+    """The rail receptances between the contacts of :func:`leading_axle_force_levels`, shape
+    (nf, Nw, Nw) [m/N] (read-only): they depend on the track, the ground, the speed and the
+    axle positions only, so the vehicles of one system (Figure 14's and Figure 15's nominal
+    and changed models) share one solve -- the one :meth:`railvib.System.contact_forces`
+    would make for each."""
+    from ..interaction import band_frequencies, rail_receptance_matrix
+
+    system = system_for(ground, track=track, n_strips=n_strips)
+    frequency_hz = band_frequencies(*PASSBY_RESOLUTION[resolution]["bands"])
+    speed = system.speed
+    omega = 2.0 * np.pi * frequency_hz
+    rail = rail_receptance_matrix(system.track, system.pipeline.ground(omega.max(), speed),
+                                  omega, speed, np.array(positions))
+    rail.flags.writeable = False
+    return rail
 
 
 # -- the unevenness figures (10, 11) --------------------------------------------------------
