@@ -226,8 +226,9 @@ def test_two_rail_receptance_100_frequencies_soft_ground(benchmark, tmp_path, mo
     folder = shared_cache_dir if state == "warm" or benchmark.disabled else tmp_path / "cache"
     monkeypatch.setenv("RAILVIB_CACHE_DIR", str(folder))
     n = 10 if benchmark.disabled else 100
-    # as a plain check up to 63 Hz: the 250 Hz strip table is the benchmark's, not the check's
-    f = np.geomspace(1.0, 63.0 if benchmark.disabled else 250.0, n)
+    # as a plain check up to 8 Hz: the strip table of the pass-by checks above (bands up to
+    # 8 Hz, the same ground and strips) serves it; the 250 Hz table is the benchmark's
+    f = np.geomspace(1.0, 8.0 if benchmark.disabled else 250.0, n)
     scenario = _scenario("heaviest")
     if state == "warm":
         railvib.build(scenario).ensure_table(2 * np.pi * f.max(), 250 / 3.6)
