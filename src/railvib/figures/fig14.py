@@ -83,12 +83,14 @@ def _compute(number: int, resolution: str) -> FigureData:
     change = CASES[number]["change"]
     force_diff, ground_diff = [], []
     for ground in GROUNDS:
-        centres, nominal_force = leading_axle_force_levels(ground, resolution)
-        _, changed_force = leading_axle_force_levels(ground, resolution, **change)
-        force_diff.append(changed_force - nominal_force)
+        # the pass-bys first: their strip table (the larger box) then serves the forces too,
+        # whichever figure or test comes first (the other way round Ns = 1 built two tables)
         nominal = passby_for(ground, resolution)
         changed = passby_for(ground, resolution, **change)
         ground_diff.append(changed.level_total_db - nominal.level_total_db)
+        centres, nominal_force = leading_axle_force_levels(ground, resolution)
+        _, changed_force = leading_axle_force_levels(ground, resolution, **change)
+        force_diff.append(changed_force - nominal_force)
     arrays = {"band_centre_hz": centres, "receiver_y_m": np.array(RECEIVERS_M),
               "force_difference_db": np.stack(force_diff),
               "ground_difference_db": np.stack(ground_diff)}
