@@ -63,7 +63,39 @@ _FIGURE_GROUPS = {
 }
 
 
+#: Test files whose computations run on the strip tables of the Table 2 grounds on the nominal
+#: interface (Ns = 8) in the test cache: they get :func:`full_range_tables` first.
+_ON_THE_NOMINAL_TABLES = set(_FIGURE_GROUPS) | {"tests/paper/test_figure_07_statements.py",
+                                                "tests/unit/test_user_guide_examples.py"}
+
+
+@pytest.fixture(scope="session")
+def full_range_tables():
+    """The strip tables of the soft and stiff ground on the nominal interface for the default
+    scenario's bands (1-250 Hz at 250 km/h), in the test cache.
+
+    A cached table serves every smaller box of its ground and interface, so that with these in
+    place every figure, statement and guide example on those grounds reads one table each:
+    without them a test that runs first builds a table for its own smaller box, and the next
+    one with a larger box another (in a single process the order of the files gave this by
+    chance, under pytest-xdist it did not: four more tables, ~20 s CPU). Two xdist workers
+    start with different grounds, so that they build one each at the same time.
+    """
+    import railvib
+
+    names = ["nominal-soft", "nominal-stiff"]
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "gw0")
+    if int("0" + "".join(filter(str.isdigit, worker))) % 2:
+        names.reverse()
+    for name in names:
+        railvib.build(name).ground          # builds the table, or reads it from the cache
+
+
 def pytest_collection_modifyitems(config, items):
+    for item in items:
+        path = item.nodeid.split("::", 1)[0]
+        if path in _ON_THE_NOMINAL_TABLES:
+            getattr(item, "fixturenames", []).insert(0, "full_range_tables")
     if not config.pluginmanager.hasplugin("xdist"):
         return
     for item in items:
