@@ -41,7 +41,7 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.ge
 # With ``--dist loadgroup`` every test file is one group (its module fixtures are computed once),
 # except that a figure's regression file and its statement tests form one group: they compute
 # the same figure data, and in two processes one of them would only wait for the other's cache
-# entry while a core idles.
+# entry while a core idles (likewise two fault files that share a package fixture).
 _FIGURE_GROUPS = {
     "tests/regression/test_figure_07.py": "figure-07",
     "tests/paper/test_figure_07_statements.py": "figure-07",
@@ -60,6 +60,10 @@ _FIGURE_GROUPS = {
     "tests/paper/test_figure_16_statements.py": "figure-16",
     "tests/regression/test_figure_17.py": "figure-17",
     "tests/paper/test_figure_17_statements.py": "figure-17",
+    # not a figure: the two fault files that start from the package's cold ``railvib run``
+    # (``cli_reference``, a child process) compute it once
+    "tests/faults/test_damage.py": "faults-command-line",
+    "tests/faults/test_interrupts.py": "faults-command-line",
 }
 
 
