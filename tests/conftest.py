@@ -60,11 +60,13 @@ _FIGURE_GROUPS = {
     "tests/paper/test_figure_16_statements.py": "figure-16",
     "tests/regression/test_figure_17.py": "figure-17",
     "tests/paper/test_figure_17_statements.py": "figure-17",
-    # not a figure: the two fault files that start from the package's cold ``railvib run``
-    # (``cli_reference``, a child process) compute it once
-    "tests/faults/test_damage.py": "faults-command-line",
-    "tests/faults/test_interrupts.py": "faults-command-line",
 }
+
+#: Every xdist group of more than one file: the figures', and the two fault files that start
+#: from the package's cold ``railvib run`` (``cli_reference``, a child process) compute it once.
+_GROUPS = {**_FIGURE_GROUPS,
+           "tests/faults/test_damage.py": "faults-command-line",
+           "tests/faults/test_interrupts.py": "faults-command-line"}
 
 
 #: Test files whose computations run on the strip tables of the Table 2 grounds on the nominal
@@ -104,4 +106,4 @@ def pytest_collection_modifyitems(config, items):
         return
     for item in items:
         path = item.nodeid.split("::", 1)[0]
-        item.add_marker(pytest.mark.xdist_group(_FIGURE_GROUPS.get(path, path)))
+        item.add_marker(pytest.mark.xdist_group(_GROUPS.get(path, path)))

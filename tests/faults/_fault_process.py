@@ -61,9 +61,35 @@ def _wait_for_go(sync: str | None) -> None:
         time.sleep(0.005)
 
 
+#: Environment variable naming a cache kind whose computation the child makes last
+#: :data:`SLOW_SECONDS` longer (so that a signal sent when the entry starts lands inside it,
+#: whatever the load: the cheap pass-by's stages take milliseconds).
+SLOW_KIND = "RAILVIB_FAULTS_SLOW_KIND"
+SLOW_SECONDS = 5.0
+
+
+def _slow_down(kind: str) -> None:
+    from railvib.cache import Cache
+
+    get_or_compute = Cache.get_or_compute
+
+    def slowed(self, entry_kind, content, compute, **options):
+        if entry_kind == kind:
+            inner = compute
+
+            def compute():
+                time.sleep(SLOW_SECONDS)        # a signal interrupts the sleep at once
+                return inner()
+        return get_or_compute(self, entry_kind, content, compute, **options)
+
+    Cache.get_or_compute = slowed
+
+
 def main(argv: list[str]) -> int:
     mode, *rest = argv
     register_test_ground()
+    if os.environ.get(SLOW_KIND):
+        _slow_down(os.environ[SLOW_KIND])
     if mode == "cli":
         from railvib.cli import main as cli
 

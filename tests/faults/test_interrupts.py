@@ -3,7 +3,10 @@ rerun's band table is byte-identical to an uninterrupted run's, and the cache is
 
 The run is stopped when the first file of an entry of the given kind appears in the cache
 folder: its lock file, i.e. while that entry is being computed (in railvib before the
-verified cache, which has no lock files, when the entry had been written).
+verified cache, which has no lock files, when the entry had been written). The child makes
+that entry's computation last 5 s longer (``_fault_process.SLOW_KIND``): the cheap pass-by's
+stages take milliseconds, and on a busy machine the run could otherwise end before the
+signal arrives (a test race seen as "exit status 0").
 """
 
 from __future__ import annotations
@@ -14,6 +17,7 @@ import time
 from pathlib import Path
 
 import pytest
+from _fault_process import SLOW_KIND
 from faultkit import child_command, child_env, railvib_run
 
 CASES = [pytest.param(signal.SIGKILL, "strip-table", id="SIGKILL-strip-table"),
@@ -49,7 +53,8 @@ def _interrupt(scenario_file, cache: Path, workdir: Path, sig, kind: str):
     with log.open("w") as stderr:
         process = subprocess.Popen(
             child_command("cli", "run", scenario_file, "-o", workdir / "interrupted"),
-            env=child_env(cache, RAILVIB_WORKERS="2" if sig == signal.SIGKILL else "1"),
+            env=child_env(cache, RAILVIB_WORKERS="2" if sig == signal.SIGKILL else "1",
+                          **{SLOW_KIND: kind}),
             cwd=workdir, stdout=subprocess.DEVNULL,
             stderr=stderr)
         deadline = time.monotonic() + 120
