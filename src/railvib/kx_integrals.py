@@ -260,6 +260,16 @@ def _spherical_bessel_orders(order: int, z) -> np.ndarray:
     return out.reshape(z.shape + (order,))
 
 
+def _small_matmul(values, matrix):
+    """``out[r, m, q] = sum_k values[r, k, q] matrix[k, m]`` for complex ``values`` and a small
+    real ``matrix``: one complex matrix product (an einsum of mixed types loops without BLAS,
+    8-12 times slower here)."""
+    rows, inner, trailing = values.shape
+    flat = np.ascontiguousarray(values.transpose(0, 2, 1)).reshape(rows * trailing, inner)
+    product = flat @ np.asarray(matrix, dtype=complex)
+    return product.reshape(rows, trailing, -1).transpose(0, 2, 1)
+
+
 #: Terms of the power series of ``j_n(z)`` for ``z <= 1`` (the next is below 3e-16 of the
 #: first).
 _SERIES_TERMS = 8
@@ -342,10 +352,10 @@ def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances
                  for _ in range(2)]
         if np.any(where):
             scale = (q.panel_half[rows][where] * reach)[:, None] ** np.arange(series.shape[1])
-            beta = np.einsum("rnq,nm->rmq", chunk[where], series) * scale[..., None]
+            beta = _small_matmul(chunk[where], series) * scale[..., None]      # (r, M, Q)
             for parity in (0, 1):
-                parts[parity][where] = np.einsum("rmq,um->ruq", beta[:, parity::2],
-                                                 powers[:, parity::2])
+                parts[parity][where] = _small_matmul(beta[:, parity::2],
+                                                     powers[:, parity::2].T)
         wide = ~where
         if np.any(wide):
             bessel = _spherical_bessel_orders(order, q.panel_half[rows][wide][:, None]

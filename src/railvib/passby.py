@@ -574,12 +574,17 @@ def _spectra(products, frequencies, y, excitation: Excitation, train: TrainInput
                              one_hot.reshape(a.size, a.size, -1))             # (D, Nr, Nr)
     dyn = np.empty((frequencies.size, offsets.size, y.size), dtype=complex)
     qs = np.empty_like(dyn)
+    # the sums over (w, p, q) as matrix products: (ny, K) @ (K, D), K = 2 nw Nr^2 (the +w and
+    # -w lines side by side), once per receiving frequency
+    pairs_k = np.concatenate([cross, np.conj(cross)]) * np.concatenate([weights, weights])[
+        :, None, None, None]
+    pairs_k = pairs_k.transpose(0, 2, 3, 1).reshape(-1, offsets.size)          # (K, D)
+    static_k = static_cross.transpose(1, 2, 0).reshape(-1, offsets.size)       # (Nr^2, D)
     for i in range(frequencies.size):
         m = products(i)
-        dyn[i] = (np.einsum("w,wypq,wdpq->dy", weights, m[:nw], cross)
-                  + np.einsum("w,wypq,wdpq->dy", weights, m[nw:2 * nw], np.conj(cross))
-                  ) * (0.5 / speed ** 3)
-        qs[i] = np.einsum("ypq,dpq->dy", m[2 * nw], static_cross) / speed ** 2
+        lines = np.moveaxis(m[:2 * nw], 1, 0).reshape(y.size, -1)               # (ny, K)
+        dyn[i] = (lines @ pairs_k).T * (0.5 / speed ** 3)
+        qs[i] = (m[2 * nw].reshape(y.size, -1) @ static_k).T / speed ** 2
     return passby_result(qs, dyn, offsets / speed, frequencies, y, bands, train.duration_s,
                          speed, metadata)
 
