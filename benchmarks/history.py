@@ -46,6 +46,8 @@ HEADLINES = (
                            ("test_sweep_speeds_cold", "new_speed_mean_s"))),
     Headline("warm", (("test_passby_warm[nominal]", None),)),
     Headline("sweep (5 speeds)", (("test_sweep_speeds_cold", None),)),
+    Headline("100 speeds after the tables", (("test_sweep_100_speeds_after_the_tables", None),
+                                             ("test_passby_100_speeds", None))),
 )
 
 
