@@ -351,7 +351,10 @@ def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances
         parts = [np.empty(chunk.shape[:2] + (magnitudes.size, chunk.shape[-1]), complex)
                  for _ in range(2)]
         if np.any(where):
-            scale = (q.panel_half[rows][where] * reach)[:, None] ** np.arange(series.shape[1])
+            ratio = q.panel_half[rows][where] * reach
+            scale = np.ones((ratio.size, series.shape[1]))            # (h max|d|)^m, m >= 0
+            scale[:, 1:] = np.cumprod(np.repeat(ratio[:, None], series.shape[1] - 1, axis=1),
+                                      axis=1)
             beta = _small_matmul(chunk[where], series) * scale[..., None]      # (r, M, Q)
             for parity in (0, 1):
                 parts[parity][where] = _small_matmul(beta[:, parity::2],
@@ -362,9 +365,10 @@ def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances
                                               * magnitudes)                 # (r, U, N)
             # sum over n order by order: a real j_n times a complex c_n (an einsum would
             # cast the Bessel array to complex and loop without BLAS)
+            coefficients_wide = chunk[wide]                                    # (r, N, Q)
             sums = [0.0, 0.0]
             for m in range(order):
-                sums[m % 2] = sums[m % 2] + bessel[..., m, None] * chunk[wide][:, None, m, :]
+                sums[m % 2] = sums[m % 2] + bessel[..., m, None] * coefficients_wide[:, None, m]
             parts[0][wide], parts[1][wide] = sums
         # +|d| and -|d| share the phase up to conjugation: exp(i m |d|) once per magnitude
         phase = np.exp(1j * q.panel_mid[rows, :, None] * magnitudes)              # (c,np,U)
