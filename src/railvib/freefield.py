@@ -50,6 +50,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .filon import gauss_legendre, legendre_projector, spherical_bessel_orders
 from .validation import as_finite_array, check_integer, check_nonnegative, check_positive
 
 logger = logging.getLogger(__name__)
@@ -199,21 +200,6 @@ def line_panels(omega: float, speed: float, wave_speeds, loss_factor: float, dis
 
 # -- the receiver transfer on many frequencies ------------------------------------------------
 
-@functools.lru_cache(maxsize=8)
-def _gauss(order: int):
-    return np.polynomial.legendre.leggauss(order)
-
-
-@functools.lru_cache(maxsize=8)
-def _legendre_projector(order: int) -> np.ndarray:
-    """``L[n, j] = (n + 1/2) w_j P_n(x_j)``: Legendre coefficients from Gauss samples."""
-    from scipy.special import eval_legendre
-
-    x, w = _gauss(order)
-    n = np.arange(order)
-    return (n + 0.5)[:, None] * eval_legendre(n[:, None], x[None, :]) * w
-
-
 def filon_cosine_weights(edges, order: int, distances):
     """Nodes and weights of ``int_0^stop g(ky) cos(ky d) dky`` exact in ``cos`` on each panel.
 
@@ -226,16 +212,14 @@ def filon_cosine_weights(edges, order: int, distances):
     nodes : ndarray, shape (K,)
     weights : ndarray, shape (K, nd)
     """
-    from .moving import _spherical_bessel_orders
-
     edges = np.asarray(edges, dtype=float)
     d = np.asarray(distances, dtype=float).reshape(-1)
-    x, _ = _gauss(order)
+    x, _ = gauss_legendre(order)
     n = np.arange(order)
     mid, half = 0.5 * (edges[1:] + edges[:-1]), 0.5 * np.diff(edges)
-    kernel = (2.0 * np.moveaxis(_spherical_bessel_orders(order, half[:, None] * d), -1, 1)
+    kernel = (2.0 * np.moveaxis(spherical_bessel_orders(order, half[:, None] * d), -1, 1)
               * np.cos(mid[:, None, None] * d + 0.5 * np.pi * n[None, :, None]))   # (P, N, nd)
-    weights = half[:, None, None] * np.einsum("nj,pnd->pjd", _legendre_projector(order), kernel)
+    weights = half[:, None, None] * np.einsum("nj,pnd->pjd", legendre_projector(order), kernel)
     nodes = (mid[:, None] + half[:, None] * x).ravel()
     return nodes, weights.reshape(nodes.size, d.size)
 
@@ -477,7 +461,7 @@ class _LineProblem:
         track). Returns shape (n_tracks, ny, Nr).
         """
         rule = self.rule
-        x, w = _gauss(rule.order)
+        x, w = gauss_legendre(rule.order)
         edges = np.asarray(edges, dtype=float)
         evaluated = 0
         split = int(np.clip(np.searchsorted(edges, 0.0), 1, edges.size - 1)) - 1

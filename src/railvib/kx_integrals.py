@@ -17,12 +17,12 @@ holds the machinery of those integrals, shared by every result of :mod:`railvib.
 from __future__ import annotations
 
 import logging
-from functools import lru_cache
 from typing import TYPE_CHECKING, Callable, NamedTuple, Sequence, Union
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .filon import gauss_legendre, legendre_projector, series_matrix, spherical_bessel_orders
 from .interface.base import InterfaceModel
 from .validation import as_finite_array, check_nonnegative, check_positive
 
@@ -183,11 +183,11 @@ def kx_quadrature(omega: ArrayLike, speed: float, breakpoints: ArrayLike | None 
     fractions = _graded_fractions(panels, grading)
     panel_edges = lo[..., None] + (hi - lo)[..., None] * fractions
     a, b = panel_edges[..., :-1], panel_edges[..., 1:]
-    x, w = np.polynomial.legendre.leggauss(nodes)
+    x, w = gauss_legendre(nodes)
     mid, half = 0.5 * (a + b), 0.5 * (b - a)
     k_in = (mid[..., None] + half[..., None] * x).reshape(nw, -1)
     w_in = (half[..., None] * w).reshape(nw, -1)
-    t, wt = np.polynomial.legendre.leggauss(tail_nodes)
+    t, wt = gauss_legendre(tail_nodes)
     t, wt = 0.5 * (t + 1.0), 0.5 * wt
     k_tail = kmax[:, None] / t
     w_tail = wt * kmax[:, None] / t ** 2
@@ -198,68 +198,6 @@ def kx_quadrature(omega: ArrayLike, speed: float, breakpoints: ArrayLike | None 
                         tail_nodes=int(tail_nodes))
 
 
-#: Node spacing of the tabulated spherical Bessel functions below the recurrence range.
-_BESSEL_STEP = 1e-3
-
-#: Points interpolated at once below the recurrence range (their coefficients fit in cache).
-_BESSEL_BLOCK = 8192
-
-
-@lru_cache(maxsize=8)
-def _bessel_table(order: int) -> np.ndarray:
-    """Cubic Hermite pieces of ``j_n``, ``n < order``, on ``[i h, (i + 1) h]`` up to
-    ``order + 2``: ``j_n(z) = c0 + t (c1 + t (c2 + t c3))`` with ``t = z / h - i``; shape
-    ``(pieces, 4, order)`` (one piece's 4 x order coefficients contiguous, so that a lookup
-    gathers whole rows), from ``scipy``'s ``j_n`` and ``j_n'`` at the nodes."""
-    from scipy.special import spherical_jn
-
-    z = np.arange(int(np.ceil((order + 2) / _BESSEL_STEP)) + 2) * _BESSEL_STEP
-    n = np.arange(order)
-    value = spherical_jn(n, z[:, None])
-    slope = spherical_jn(n, z[:, None], derivative=True) * _BESSEL_STEP
-    v0, v1, s0, s1 = value[:-1], value[1:], slope[:-1], slope[1:]
-    pieces = np.stack([v0, s0, 3 * (v1 - v0) - 2 * s0 - s1, 2 * (v0 - v1) + s0 + s1], axis=1)
-    return np.ascontiguousarray(pieces)                                # (pieces, 4, order)
-
-
-def _spherical_bessel_orders(order: int, z) -> np.ndarray:
-    """``j_n(z)`` for ``n = 0 .. order-1`` and ``z >= 0``, shape ``z.shape + (order,)``.
-
-    Upward recurrence where ``z >= order + 2`` (stable for ``n < z``); below it cubic Hermite
-    interpolation of ``j_n`` and ``j_n'`` tabulated once per order with ``scipy`` on a grid
-    of step :data:`_BESSEL_STEP` (error ``~ h^4 max|j^(4)| / 384 < 1e-14``). Agrees with
-    ``scipy.special.spherical_jn`` to ~1e-15 at a small fraction of its cost, which matters
-    because the Filon rule of the rail receptances needs it for every panel and axle offset.
-    """
-    z = np.asarray(z, dtype=float)
-    flat = z.reshape(-1)
-    out = np.empty((flat.size, order))
-    large = flat >= order + 2
-    if np.any(large):
-        zl = flat[large]
-        recurrence = np.empty((order, zl.size))        # order-major: each order contiguous
-        sin, cos = np.sin(zl), np.cos(zl)
-        inverse = 1.0 / zl
-        recurrence[0] = sin * inverse
-        if order > 1:
-            recurrence[1] = (recurrence[0] - cos) * inverse
-        for n in range(1, order - 1):
-            recurrence[n + 1] = (2 * n + 1) * inverse * recurrence[n] - recurrence[n - 1]
-        out[large] = recurrence.T
-    small = np.flatnonzero(~large)
-    if small.size:
-        pieces = _bessel_table(order)
-        # in blocks that stay in the processor's cache (3 times faster than one pass)
-        for start in range(0, small.size, _BESSEL_BLOCK):
-            where = small[start:start + _BESSEL_BLOCK]
-            position = flat[where] / _BESSEL_STEP
-            index = np.minimum(position.astype(np.intp), pieces.shape[0] - 1)
-            t = (position - index)[:, None]
-            c = pieces[index]                                          # (m, 4, order)
-            out[where] = ((c[:, 3] * t + c[:, 2]) * t + c[:, 1]) * t + c[:, 0]
-    return out.reshape(z.shape + (order,))
-
-
 def _small_matmul(values, matrix):
     """``out[r, m, q] = sum_k values[r, k, q] matrix[k, m]`` for complex ``values`` and a small
     real ``matrix``: one complex matrix product (an einsum of mixed types loops without BLAS,
@@ -268,25 +206,6 @@ def _small_matmul(values, matrix):
     flat = np.ascontiguousarray(values.transpose(0, 2, 1)).reshape(rows * trailing, inner)
     product = flat @ np.asarray(matrix, dtype=complex)
     return product.reshape(rows, trailing, -1).transpose(0, 2, 1)
-
-
-#: Terms of the power series of ``j_n(z)`` for ``z <= 1`` (the next is below 3e-16 of the
-#: first).
-_SERIES_TERMS = 8
-
-
-@lru_cache(maxsize=8)
-def _series_matrix(order: int) -> np.ndarray:
-    """``A[n, n + 2k] = (-1)^k / (2^k k! (2n + 2k + 1)!!)``: ``j_n(z) = sum_m A[n, m] z^m``
-    for ``n < order`` (``_SERIES_TERMS`` terms), shape ``(order, order + 2 K - 1)``."""
-    terms = _SERIES_TERMS
-    out = np.zeros((order, order + 2 * terms - 1))
-    for n in range(order):
-        value = 1.0 / np.prod(np.arange(2 * n + 1, 0, -2, dtype=float))    # 1 / (2n+1)!!
-        for k in range(terms):
-            out[n, n + 2 * k] = value
-            value *= -1.0 / (2 * (k + 1) * (2 * n + 2 * k + 3))
-    return out
 
 
 def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances: ArrayLike
@@ -316,8 +235,6 @@ def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances
     -------
     ndarray of complex, shape (nw, D, ...)
     """
-    from scipy.special import eval_legendre
-
     q = quadrature
     f = np.asarray(values)
     d = np.asarray(distances, dtype=float).reshape(-1)
@@ -325,9 +242,8 @@ def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances
     nt, order = q.tail_nodes, q.order
     trailing = f.shape[2:]
     f = f.reshape(nw, nk, -1)
-    x, w = np.polynomial.legendre.leggauss(order)
     n = np.arange(order)
-    projector = (n + 0.5)[:, None] * eval_legendre(n[:, None], x[None, :]) * w  # (N, Nj)
+    projector = legendre_projector(order)                                      # (N, Nj)
     panels = f[:, nt:nk - nt].reshape(nw, -1, order, f.shape[-1])              # (nw, np, Nj, Q)
     coefficients = np.einsum("nj,wpjq->wpnq", projector, panels)
     # j_n depends on |d| only; the sign of d enters through the parity of n and the phase:
@@ -343,7 +259,7 @@ def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances
     # most panels are narrow (fitted to the poles): h |d| <= 1 for every offset there, where
     # the power series of j_n turns the sum over n into a polynomial in |d| / max |d|
     narrow = q.panel_half * reach <= 1.0                                            # (nw, np)
-    series = _series_matrix(order)                                         # (N, 2K + N - 1)
+    series = series_matrix(order)                                         # (N, 2K + N - 1)
     powers = (magnitudes / reach)[:, None] ** np.arange(series.shape[1])        # (U, M)
     for start in range(0, nw, step):     # frequency chunks bound the Bessel array's memory
         rows = slice(start, start + step)
@@ -361,7 +277,7 @@ def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances
                                                      powers[:, parity::2].T)
         wide = ~where
         if np.any(wide):
-            bessel = _spherical_bessel_orders(order, q.panel_half[rows][wide][:, None]
+            bessel = spherical_bessel_orders(order, q.panel_half[rows][wide][:, None]
                                               * magnitudes)                 # (r, U, N)
             # sum over n order by order: a real j_n times a complex c_n (an einsum would
             # cast the Bessel array to complex and loop without BLAS)

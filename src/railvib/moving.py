@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 from .interface.base import InterfaceModel
 from .kx_integrals import (Ground, KxQuadrature, StripFlexibility,  # noqa: F401 (re-exported)
                            _exponential_integral_4, _frequencies, _ground_nodes,
-                           _line_evaluator, _spherical_bessel_orders, _strip_callable,
+                           _line_evaluator, _strip_callable,
                            doppler_breakpoints, ground_wave_speeds, kx_quadrature,
                            moving_frame_extent, moving_quadrature, oscillatory_integrals)
 from .validation import as_finite_array, check_nonnegative, check_positive

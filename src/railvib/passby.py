@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .conventions import VELOCITY_REFERENCE_M_S, level_db, third_octave_bands
+from .filon import gauss_legendre, legendre_projector, spherical_bessel_orders
 from .validation import as_finite_array, check_integer, check_positive
 
 logger = logging.getLogger(__name__)
@@ -64,11 +65,9 @@ class BandQuadrature:
 
     def __init__(self, f_min_hz: float = 1.0, f_max_hz: float = 250.0,
                  nodes_per_band: int = 8) -> None:
-        from scipy.special import eval_legendre
-
         self.nodes_per_band = check_integer("nodes_per_band", nodes_per_band, minimum=1)
         self.centres, self.lower, self.upper = third_octave_bands(f_min_hz, f_max_hz)
-        t, w = np.polynomial.legendre.leggauss(self.nodes_per_band)
+        t, w = gauss_legendre(self.nodes_per_band)
         #: Centre and half width of each band in ``f`` [Hz], shape (nb,).
         self.middle = 0.5 * (self.upper + self.lower)
         self.half_width = 0.5 * (self.upper - self.lower)
@@ -76,9 +75,8 @@ class BandQuadrature:
         self.frequency_hz = self.middle[:, None] + self.half_width[:, None] * t[None, :]
         #: Weights with ``int_band g df ~ sum weights * g(frequency_hz)`` [Hz].
         self.weights = self.half_width[:, None] * w[None, :]
-        n = np.arange(self.nodes_per_band)
         # Legendre coefficients of the interpolating polynomial from the nodes' values
-        self._projector = (n + 0.5)[:, None] * eval_legendre(n[:, None], t[None, :]) * w
+        self._projector = legendre_projector(self.nodes_per_band)
 
     @property
     def n_bands(self) -> int:
@@ -115,8 +113,6 @@ class BandQuadrature:
         -------
         ndarray of complex, shape (nb, ...)
         """
-        from .kx_integrals import _spherical_bessel_orders
-
         tau = np.asarray(delays_s, dtype=float).reshape(-1)
         values = np.asarray(components)
         n_nodes = self.nodes_per_band
@@ -124,7 +120,7 @@ class BandQuadrature:
         coefficients = np.einsum("nj,bjdq->bndq", self._projector, shaped)
         order = np.arange(n_nodes)
         argument = 2.0 * np.pi * self.half_width[:, None] * np.abs(tau)[None, :]   # (nb, D)
-        bessel = _spherical_bessel_orders(n_nodes, argument)                        # (nb, D, N)
+        bessel = spherical_bessel_orders(n_nodes, argument)                        # (nb, D, N)
         signs = np.where(order % 2 == 1, np.sign(tau)[:, None], 1.0) * (1j ** order)  # (D, N)
         phase = np.exp(2j * np.pi * self.middle[:, None] * tau[None, :])           # (nb, D)
         kernel = 2.0 * self.half_width[:, None, None] * phase[..., None] * bessel * signs

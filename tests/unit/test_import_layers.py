@@ -2,8 +2,8 @@
 
 The layers, from the bottom (``docs/overview.rst``, "How the code is layered")::
 
-    0 foundation        _version, _files, conventions, validation, cache, parallel, hookspecs,
-                        plugins (the registry knows the model kinds by name only)
+    0 foundation        _version, _files, conventions, validation, filon, cache, parallel,
+                        hookspecs, plugins (the registry knows the model kinds by name only)
     1 soil              railvib.soil
     2 interface         railvib.interface
     3 track             railvib.track
@@ -45,7 +45,7 @@ PACKAGE = Path(railvib.__file__).resolve().parent
 LAYERS = {
     "railvib._version": 0, "railvib._files": 0, "railvib.conventions": 0,
     "railvib.validation": 0, "railvib.cache": 0, "railvib.parallel": 0,
-    "railvib.hookspecs": 0, "railvib.plugins": 0,
+    "railvib.hookspecs": 0, "railvib.plugins": 0, "railvib.filon": 0,
     "railvib.soil": 1,
     "railvib.interface": 2,
     "railvib.track": 3,

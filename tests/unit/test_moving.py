@@ -278,23 +278,23 @@ def test_bad_input():
 def test_spherical_bessel_orders_match_scipy(order):
     from scipy.special import spherical_jn
 
-    from railvib.moving import _spherical_bessel_orders
+    from railvib.filon import spherical_bessel_orders
 
     z = np.concatenate([np.linspace(0.0, 40.0, 4001), [1e-12, 1e-6, 300.0, 1e4]])
     expected = spherical_jn(np.arange(order), z[:, None])
     # series cancellation grows with the order: ~1e-13 at 8, ~5e-11 at 16 (see docstring)
     tolerance = {4: 1e-14, 8: 1e-13, 16: 1e-10, 24: 1e-15}[order]
-    assert np.abs(_spherical_bessel_orders(order, z) - expected).max() <= tolerance
+    assert np.abs(spherical_bessel_orders(order, z) - expected).max() <= tolerance
 
 
 def test_the_power_series_of_the_narrow_panels_matches_scipy():
     """``j_n(z) = sum_m A[n, m] z^m`` for ``z <= 1`` (the Filon rule's narrow panels)."""
     from scipy.special import spherical_jn
 
-    from railvib.kx_integrals import _series_matrix
+    from railvib.filon import series_matrix
 
     z = np.linspace(0.0, 1.0, 1001)
-    series = _series_matrix(8)
+    series = series_matrix(8)
     got = (z[:, None] ** np.arange(series.shape[1])) @ series.T
     assert np.abs(got - spherical_jn(np.arange(8), z[:, None])).max() <= 5e-15
 

@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import special
 
+from ..filon import gauss_legendre, legendre_projector, spherical_bessel_orders
 from ..validation import check_integer, check_positive
 
 if TYPE_CHECKING:
@@ -270,23 +271,19 @@ def line_weights(grid: PanelGrid, half_width: float, separations: ArrayLike
 
 def _filon_panel_weights(grid, panels, a, b):
     """The Filon weights (without the ``1/pi``) of ``panels``, shape (np, Nj, nsep)."""
-    from scipy.special import eval_legendre, spherical_jn
-
     edges = np.asarray(grid.breakpoints, dtype=float)
     order = grid.nodes.size // (edges.size - 1)
-    x, w = np.polynomial.legendre.leggauss(order)
     n = np.arange(order)
-    projector = (n + 0.5)[:, None] * eval_legendre(n[:, None], x[None, :]) * w   # (N, Nj)
     mid = 0.5 * (edges[panels] + edges[panels + 1])
     half = 0.5 * (edges[panels + 1] - edges[panels])
     c = np.concatenate([a + b, a - b])                                           # (2 nsep,)
     # j_n(h c) = sign(c)^n j_n(h |c|)
-    bessel = spherical_jn(n[None, None, :], (half[:, None] * np.abs(c))[..., None])
+    bessel = spherical_bessel_orders(order, half[:, None] * np.abs(c))          # (np, 2nsep, N)
     bessel = bessel * np.where(c < 0, -1.0, 1.0)[None, :, None] ** n
     moments = np.imag(np.exp(1j * mid[:, None] * c)[..., None] * 2.0 * (1j ** n) * bessel)
     moments = moments[:, :b.size] + moments[:, b.size:]                          # (np, nsep, N)
     nodes = grid.nodes.reshape(-1, order)[panels]                                # (np, Nj)
-    return (np.einsum("psn,nj->pjs", moments, projector) * (half / (2.0 * a))[:, None, None]
+    return (np.einsum("psn,nj->pjs", moments, legendre_projector(order)) * (half / (2.0 * a))[:, None, None]
             / nodes[..., None])
 
 
@@ -386,7 +383,7 @@ def gauss_panels(breakpoints: ArrayLike, order: int) -> PanelGrid:
         Nodes per panel.
     """
     breakpoints = np.asarray(breakpoints, dtype=float)
-    t, w = np.polynomial.legendre.leggauss(order)
+    t, w = gauss_legendre(order)
     left, width = breakpoints[:-1, None], np.diff(breakpoints)[:, None]
     nodes = left + 0.5 * width * (t[None, :] + 1.0)
     weights = 0.5 * width * w[None, :]

@@ -16,7 +16,7 @@ from scipy.interpolate import CubicSpline
 from ..soil.base import SoilModel
 from ..validation import as_finite_array, check_integer, check_positive
 from .base import EqualStripInterface, check_kx_omega, toeplitz_symmetric  # noqa: F401
-from .quadrature import (QuadratureSettings, WaveScales, asymptote_integral, ky_grid,
+from .quadrature import (PanelGrid, QuadratureSettings, WaveScales, asymptote_integral, ky_grid,
                          ky_grid_floor, line_weights, panel_breakpoints, soil_wave_scales)
 
 if TYPE_CHECKING:
@@ -39,7 +39,7 @@ _STATES_KEPT = 8
 class _FrequencyState(NamedTuple):
     """The ``kx``-independent part of one frequency's ky quadrature."""
 
-    grid: object
+    grid: PanelGrid
     kappa: float
     a_coef: complex
     b_coef: complex
@@ -256,14 +256,9 @@ class StripInterface(EqualStripInterface):
         interpolate = self.interpolate_kr
         if interpolate is None:
             interpolate = kx.size * nodes.size > self.kr_threshold
-        if interpolate:
-            spline = self._remainder_spline(state, omega, kx, kx_floor)
-            return result + radial_quadrature(spline, kx, nodes, state.weights)
-        block = max(1, _BLOCK_PAIRS // nodes.size)
-        for start in range(0, kx.size, block):
-            kr = np.hypot(kx[start:start + block, None], nodes[None, :])
-            result[start:start + block] += state.remainder(kr) @ state.weights
-        return result
+        remainder = (self._remainder_spline(state, omega, kx, kx_floor) if interpolate
+                     else state.remainder)
+        return result + radial_quadrature(remainder, kx, nodes, state.weights)
 
     def _frequency_state(self, omega, separations, kx_floor):
         """What one frequency's quadrature needs whatever its ``kx``: the ky grid, the

@@ -46,7 +46,8 @@ TABLE_FORMAT = 1
 TABLE_KIND = "strip-table"
 
 #: The modules a table's values come from (their source is part of the cache key).
-TABLE_SOURCES = ("soil", "interface", "conventions.py", "validation.py", "parallel.py")
+TABLE_SOURCES = ("soil", "interface", "conventions.py", "validation.py", "parallel.py",
+                 "filon.py")
 
 #: ``w = 0+`` is evaluated at this fraction of ``w0`` (the damped static limit).
 _ZERO_PLUS = 1e-6

@@ -32,6 +32,7 @@ from typing import Callable, Iterable, Iterator, Sequence
 
 import numpy as np
 
+from ..cache import default_cache
 from ..parallel import worker_count
 from ..scenario import load_scenario
 from ..system import build
@@ -364,8 +365,6 @@ def split_groups(tasks: Sequence[GroupTask], workers: int
     -------
     heads, tails : list of GroupTask
     """
-    from ..cache import default_cache
-
     if (len(tasks) >= workers or all(len(task.points) < 2 for task in tasks)
             or not default_cache().enabled):
         return [], list(tasks)
