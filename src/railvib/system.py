@@ -205,8 +205,7 @@ class System:
             section = {"soil": "ground", "train": "vehicle"}.get(missing[0], missing[0])
             raise ScenarioError(f"the scenario has no [{section}] section, which this "
                                 f"result needs")
-        if {"track", "train"} <= set(names) and \
-                self.train.wheels_per_axle != self.track.n_rails:
+        if {"track", "train"} <= set(names) and not self._wheels_on_rails():
             # checked before computing: the pipeline's rail receptances would otherwise be
             # computed first and then fail to fit the contact forces
             raise ScenarioError(
@@ -216,6 +215,11 @@ class System:
                 f"a vehicle with 1 wheel per axle (10-dof, unsprung) on a single-beam track "
                 f"and one with 2 (14-dof, unsprung with wheels_per_axle = 2) on a two-rail "
                 f"track")
+
+    def _wheels_on_rails(self) -> bool:
+        """The train has one wheel per rail on each axle (else it is only a base for
+        :meth:`with_models`: its pass-by and contact forces are refused)."""
+        return self.train.wheels_per_axle == self.track.n_rails
 
     def _speed(self, speed) -> float:
         return check_speed(self.speed if speed is None else speed, self.soil,
@@ -432,7 +436,10 @@ def build(scenario=None) -> System:
     except ParameterError as exc:
         raise ScenarioError(f"[run] speed_m_s {exc.requirement}") from None
     check_model_range(system)
-    if system.track is not None and system.train is not None and system.unevenness is not None:
+    # (a train whose wheels miss the rails has no pass-by to estimate: it is refused, naming
+    # [vehicle], when one is asked for)
+    if system.track is not None and system.train is not None and \
+            system.unevenness is not None and system._wheels_on_rails():
         check_passby(system)
     return system
 

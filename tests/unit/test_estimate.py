@@ -151,6 +151,18 @@ def test_a_vehicle_whose_wheels_miss_the_rails_is_refused(track, vehicle, wheels
             f"[track] model {track!r} has {rails} rail(s)")
 
 
+def test_wheels_that_miss_the_rails_are_named_before_the_memory(monkeypatch):
+    """Found by the scenario properties on CI (n_strips = 59 and a 14-DOF vehicle on a single
+    beam): "this pass-by needs about 22.12 GiB" came before the [vehicle] message; the
+    memory of a pass-by that cannot run is not estimated."""
+    monkeypatch.setattr(estimate, "available_memory_bytes", lambda: 300 * 2**20)
+    data = _scenario(interface={"n_strips": 64})
+    data["vehicle"] = {"model": "14-dof", "n_vehicles": 1}
+    _build(data)                                   # a base for with_models, as before
+    with pytest.raises(ScenarioError, match=r"^\[vehicle\] model '14-dof' has 2 wheel"):
+        railvib.mainjob.prepare_passby(data, write=False)
+
+
 # --- memory and work -----------------------------------------------------------------------
 
 
