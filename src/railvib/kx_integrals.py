@@ -41,6 +41,10 @@ Ground = Union[InterfaceModel, StripFlexibility]
 __all__ = ["KxQuadrature", "kx_quadrature", "doppler_breakpoints", "oscillatory_integrals",
            "ground_wave_speeds", "moving_frame_extent", "moving_quadrature"]
 
+#: Poles of the rail receptance the second pass of :func:`moving_quadrature` resolves.
+MAX_PEAKS = 6
+
+
 class KxQuadrature(NamedTuple):
     """Nodes and weights of the ``kx`` integral per frequency.
 
@@ -421,14 +425,95 @@ def _ground_nodes(q: KxQuadrature, omega, speed):
 
 
 def _line_evaluator(track, function, centres, omega, speed, body_ground=None):
-    def evaluate(q):
-        w_hat = omega[:, None] - q.nodes * speed
-        ground_nodes = _ground_nodes(q, omega, speed)
-        if body_ground is not None:
-            return w_hat, track.rail_on_ground(q.nodes, w_hat, body_ground(*ground_nodes),
-                                               centres)
-        return w_hat, track.solve(q.nodes, w_hat, function(*ground_nodes), centres).rail
+    """``evaluate(rule, previous=None) -> (w_hat, rail)``: the rail receptances (nw, nk, Nr,
+    Nr) on the nodes of a rule (see :func:`_sample_rail`)."""
+    def evaluate(q, previous=None):
+        return _sample_rail(track, function, centres, omega, speed, body_ground, q, previous)
     return evaluate
+
+
+def _panel_sources(q: KxQuadrature, previous: KxQuadrature | None):
+    """Where each node's value comes from, as flat indices (row-major over (nw, nk)).
+
+    Returns ``own`` (the node itself, or the first node of its zero-length panel: all its nodes
+    are the same point) and ``earlier`` (the node of ``previous`` at the same point, -1 if
+    none). A panel of ``q`` equals a panel of ``previous`` when its centre and half-length
+    are equal to the last bit: :func:`kx_quadrature` computes a panel's nodes from those two
+    alone, so the nodes are then the same numbers.
+    """
+    nw, nk = q.nodes.shape
+    nt, order = q.tail_nodes, q.order
+    own = np.arange(nw * nk).reshape(nw, nk)
+    panel_nodes = own[:, nt:nk - nt].reshape(nw, -1, order)
+    degenerate = q.panel_half == 0.0
+    panel_nodes[degenerate] = panel_nodes[degenerate][:, :1]
+    earlier = np.full((nw, nk), -1)
+    if previous is None:
+        return own, earlier
+    pw, pk = previous.nodes.shape
+    left, right, previous_right = slice(0, nt), slice(nk - nt, nk), slice(pk - nt, pk)
+    same_tails = (nt > 0 and previous.tail_nodes == nt and pw == nw
+                  and np.array_equal(previous.nodes[:, left], q.nodes[:, left])
+                  and np.array_equal(previous.nodes[:, previous_right], q.nodes[:, right]))
+    previous_flat = np.arange(pw * pk).reshape(pw, pk)
+    if same_tails:
+        earlier[:, left], earlier[:, right] = (previous_flat[:, left],
+                                               previous_flat[:, previous_right])
+    if previous.order != order or pw != nw:
+        return own, earlier
+    previous_panels = previous_flat[:, nt:pk - nt].reshape(pw, -1, order)
+    ours = earlier[:, nt:nk - nt].reshape(nw, -1, order)
+    for row in range(nw):     # panels are in ascending order of centre in both rules
+        mids = previous.panel_mid[row]
+        at = np.minimum(np.searchsorted(mids, q.panel_mid[row]), mids.size - 1)
+        match = (mids[at] == q.panel_mid[row]) & (previous.panel_half[row][at]
+                                                    == q.panel_half[row])
+        ours[row, match] = previous_panels[row, at[match]]
+    return own, earlier
+
+
+def _sample_rail(track, function, centres, omega, speed, body_ground, q: KxQuadrature,
+                 previous=None):
+    """``w_hat`` and the rail receptances (nw, nk, Nr, Nr) on the nodes of ``q``.
+
+    Each distinct point is evaluated once: the nodes of a zero-length panel (a breakpoint that
+    was missing, NaN, or fell on another) share one value, the tails share the ground at
+    ``+/- kx_max`` (:func:`_ground_nodes`), and with ``previous`` = ``(rule, rail)`` of an
+    earlier rule at the same frequencies (the first pass of :func:`moving_quadrature`) the
+    panels both rules have are copied, not evaluated again. The values are those of a
+    node-by-node evaluation: every node is computed from its own ``(kx, w_hat)`` alone.
+    """
+    nw, nk = q.nodes.shape
+    nt = q.tail_nodes
+    w_hat = omega[:, None] - q.nodes * speed
+    own, earlier = _panel_sources(q, None if previous is None else previous[0])
+    own, earlier = own.ravel(), earlier.ravel()
+    evaluate = (own == np.arange(own.size)) & (earlier < 0)
+    kx_ground, w_ground = (part.ravel() for part in _ground_nodes(q, omega, speed))
+    # the ground of a tail is the ground at its start: once per tail
+    ground_own = own.reshape(nw, nk).copy()
+    if nt > 0:
+        ground_own[:, 1:nt] = ground_own[:, :1]
+        ground_own[:, nk - nt + 1:] = ground_own[:, nk - nt:nk - nt + 1]
+    ground_own = ground_own.ravel()
+    wanted = np.unique(ground_own[evaluate])
+    where = np.empty(own.size, dtype=int)
+    where[wanted] = np.arange(wanted.size)
+    kx_nodes, w_nodes = q.nodes.ravel()[evaluate], w_hat.ravel()[evaluate]
+    ground_values = (body_ground if body_ground is not None else function)(
+        kx_ground[wanted], w_ground[wanted])[where[ground_own[evaluate]]]
+    if body_ground is not None:
+        computed = track.rail_on_ground(kx_nodes, w_nodes, ground_values, centres)
+    else:
+        computed = track.solve(kx_nodes, w_nodes, ground_values, centres).rail
+    rail = np.empty((own.size,) + computed.shape[1:], dtype=complex)
+    rail[evaluate] = computed
+    copied = earlier >= 0
+    if np.any(copied):
+        rail[copied] = previous[1].reshape((-1,) + computed.shape[1:])[earlier[copied]]
+    shared = ~evaluate & ~copied
+    rail[shared] = rail[own[shared]]
+    return w_hat, rail.reshape((nw, nk) + computed.shape[1:])
 
 
 def moving_frame_extent(track: TrackModel, ground: Ground, omega: ArrayLike, speed: float, *,
@@ -462,7 +547,7 @@ def moving_frame_extent(track: TrackModel, ground: Ground, omega: ArrayLike, spe
 
 def moving_quadrature(track: TrackModel, ground: Ground, omega: ArrayLike, speed: float, *,
                       strip_centres: ArrayLike | None = None,
-                      wave_speeds: Sequence[float] | None = None, max_peaks: int = 6,
+                      wave_speeds: Sequence[float] | None = None, max_peaks: int = MAX_PEAKS,
                       body_ground: StripFlexibility | None = None, **options) -> KxQuadrature:
     """The ``kx`` rule for moving-frame integrals of ``track`` on ``ground``, in two passes.
 
@@ -487,18 +572,28 @@ def moving_quadrature(track: TrackModel, ground: Ground, omega: ArrayLike, speed
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     function, centres = _strip_callable(ground, strip_centres)
+    return _two_pass(track, function, centres, ground, omega, speed, wave_speeds, max_peaks,
+                     body_ground, options, samples=False)
+
+
+def _two_pass(track, function, centres, ground, omega, speed, wave_speeds, max_peaks,
+              body_ground, options, *, samples: bool):
+    """:func:`moving_quadrature`'s rule and, with ``samples``, ``(rule, w_hat, rail)``: the
+    rail receptances on the final rule, whose panels the first pass already has are copied
+    from it (every interval without a located pole)."""
+    evaluate = _line_evaluator(track, function, centres, omega, speed, body_ground)
     parts, options = _first_pass_breakpoints(track, ground, omega, speed, wave_speeds, options)
     first = kx_quadrature(omega, speed, np.concatenate(parts, axis=-1) if parts else None,
                           **options)
     if max_peaks <= 0:
-        return first
-    _, rail = _line_evaluator(track, function, centres, omega, speed, body_ground)(first)
+        return (first,) + evaluate(first) if samples else first
+    _, rail = evaluate(first)
     poles = _pole_breakpoints(first.nodes, np.trace(rail, axis1=-2, axis2=-1), max_peaks)
     options = dict(options, kx_max=first.kx_max)
     rule = kx_quadrature(omega, speed, np.concatenate(parts + [poles], axis=-1), **options)
     logger.debug("moving-frame kx rule: %d frequencies, %d + %d nodes each (survey + final)",
                  omega.size, first.nodes.shape[1], rule.nodes.shape[1])
-    return rule
+    return (rule,) + evaluate(rule, (first, rail)) if samples else rule
 
 
 def _frequencies(omega):

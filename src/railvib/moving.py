@@ -32,9 +32,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .interface.base import InterfaceModel
-from .kx_integrals import (Ground, KxQuadrature, StripFlexibility,  # noqa: F401 (re-exported)
+from .kx_integrals import (MAX_PEAKS, Ground, KxQuadrature, StripFlexibility,  # noqa: F401 (re-exported)
                            _exponential_integral_4, _frequencies, _ground_nodes,
-                           _line_evaluator, _strip_callable,
+                           _line_evaluator, _strip_callable, _two_pass,
                            doppler_breakpoints, ground_wave_speeds, kx_quadrature,
                            moving_frame_extent, moving_quadrature, oscillatory_integrals)
 from .validation import as_finite_array, check_nonnegative, check_positive
@@ -48,9 +48,10 @@ def _rail_on_line(track, ground, omega, speed, strip_centres, wave_speeds, quadr
     """Quadrature, ``w_hat`` and rail receptances on its nodes, shape (nw, nk, Nr, Nr)."""
     function, centres = _strip_callable(ground, strip_centres)
     if quadrature is None:
-        quadrature = moving_quadrature(track, ground, omega, speed, strip_centres=centres,
-                                       wave_speeds=wave_speeds, body_ground=body_ground,
-                                       **options)
+        options = dict(options)
+        max_peaks = options.pop("max_peaks", MAX_PEAKS)
+        return _two_pass(track, function, centres, ground, omega, speed, wave_speeds,
+                         max_peaks, body_ground, options, samples=True)
     return (quadrature,) + _line_evaluator(track, function, centres, omega, speed,
                                            body_ground)(quadrature)
 

@@ -351,3 +351,49 @@ def test_ground_is_evaluated_within_the_stated_extent():
     kx_max, w_max = moving_frame_extent(TwoRailTrack(TABLE_3), ground, omega, SPEED)
     assert 0 < Recording.seen_kx <= kx_max.max() * (1 + 1e-12)
     assert 0 < Recording.seen_w <= w_max.max() * (1 + 1e-12)
+
+
+@pytest.mark.parametrize("separated", [False, True], ids=["whole-track", "body-ground"])
+def test_each_point_of_the_two_pass_rule_is_evaluated_once_and_as_on_its_own(separated):
+    """The rail receptances on the final rule equal a node-by-node evaluation, though the
+    panels the first pass already sampled are copied, a zero-length panel (a missing pole,
+    NaN) is evaluated at one node and a tail's ground once."""
+    from railvib.kx_integrals import MAX_PEAKS, _ground_nodes, _panel_sources, _two_pass
+
+    ground = MembraneStrips()
+    track = TwoRailTrack(TABLE_3)
+    centres = ground.strip_centres
+    omega = 2 * np.pi * np.array([0.5, 3.0, 30.0, 60.0, 120.0, 250.0])
+    asked = []
+
+    def flexibility(kx, w_hat):
+        asked.append(np.size(kx))
+        return ground.strip_flexibility(kx, w_hat)
+
+    def body_ground(kx, w_hat):
+        asked.append(np.size(kx))
+        return track.body_ground_stiffness(kx, w_hat, ground.strip_flexibility(kx, w_hat),
+                                           centres)
+
+    rule, w_hat, rail = _two_pass(track, flexibility, centres, ground, omega, SPEED, None,
+                                  MAX_PEAKS, body_ground if separated else None, {},
+                                  samples=True)
+    kx_ground, w_ground = _ground_nodes(rule, omega, SPEED)
+    flex = ground.strip_flexibility(kx_ground, w_ground)
+    if separated:
+        alone = track.rail_on_ground(rule.nodes, w_hat,
+                                     track.body_ground_stiffness(kx_ground, w_ground, flex,
+                                                                 centres), centres)
+    else:
+        alone = track.solve(rule.nodes, w_hat, flex, centres).rail
+    np.testing.assert_allclose(rail, alone, rtol=1e-13, atol=0)
+    np.testing.assert_array_equal(rule.nodes, moving_quadrature(track, ground, omega,
+                                                                SPEED).nodes)
+    # what made the test worth running: zero-length panels, and panels shared by both passes
+    first = _two_pass(track, flexibility, centres, ground, omega, SPEED, None, 0, None, {},
+                      samples=False)
+    assert np.any(rule.panel_half == 0)
+    _, earlier = _panel_sources(rule, first)
+    assert 0.2 < np.mean(earlier >= 0) < 1
+    del asked[-1]                       # the call that made ``first``
+    assert sum(asked) < 0.8 * rule.nodes.size + first.nodes.size
