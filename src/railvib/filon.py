@@ -3,7 +3,10 @@
 On a panel ``k = m + h x``, ``|x| <= 1``, a smooth factor sampled at the Gauss-Legendre nodes
 is replaced by its interpolant ``sum_n c_n P_n(x)`` (:func:`legendre_projector` gives the
 ``c_n``), and ``int_-1^1 P_n(x) exp(i t x) dx = 2 i^n j_n(t)`` integrates the oscillation
-exactly (:func:`spherical_bessel_orders` gives the ``j_n``). The rules of the rail receptances
+exactly (:func:`spherical_bessel_orders` gives the ``j_n``, :func:`series_matrix` their power
+series for small ``t``); for large ``t`` the same integral is the finite sum of integration
+by parts (:func:`legendre_end_derivatives`), and :func:`offset_phasors` gives the phasors
+``exp(i m d)`` of many offsets cheaply. The rules of the rail receptances
 (:func:`railvib.kx_integrals.oscillatory_integrals`), the ky quadrature of the strip interface
 (:func:`railvib.interface.quadrature.line_weights`), the free field
 (:func:`railvib.freefield.filon_cosine_weights`) and the pass-by bands
@@ -16,7 +19,45 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["gauss_legendre", "legendre_projector", "spherical_bessel_orders", "series_matrix"]
+__all__ = ["gauss_legendre", "legendre_projector", "spherical_bessel_orders", "series_matrix",
+           "legendre_end_derivatives", "unit_phasor", "offset_phasors"]
+
+
+def unit_phasor(angle) -> np.ndarray:
+    """``exp(i angle)`` for real ``angle``, from ``cos`` and ``sin`` written into the real and
+    imaginary parts (the same numbers as ``np.exp(1j * angle)`` at 0.6 of its cost: numpy's
+    complex ``exp`` has no vectorised loop)."""
+    angle = np.asarray(angle, dtype=float)
+    out = np.empty(angle.size, dtype=complex)
+    parts = out.view(float).reshape(angle.size, 2)
+    np.cos(angle.reshape(-1), out=parts[:, 0])
+    np.sin(angle.reshape(-1), out=parts[:, 1])
+    return out.reshape(angle.shape)
+
+
+def offset_phasors(rates, offsets) -> np.ndarray:
+    """``exp(i r d_u)`` for every rate ``r`` and the ascending offsets ``d_u``, shape
+    ``(U,) + rates.shape``.
+
+    Steps through the offsets, ``exp(i r d_u) = exp(i r d_(u-1)) exp(i r (d_u - d_(u-1)))``,
+    with each distinct step's phasor computed once: the axle offsets of a train take a few
+    distinct steps (4 in the nominal train's 31), so most phasors cost one complex product
+    instead of a cosine and a sine. The products keep the direct values to ``~U eps`` (the
+    argument ``r d`` itself carries ``eps r d``).
+    """
+    rates = np.asarray(rates, dtype=float)
+    d = np.asarray(offsets, dtype=float).reshape(-1)
+    out = np.empty((d.size,) + rates.shape, dtype=complex)
+    if d.size == 0:
+        return out
+    steps, which = np.unique(np.diff(d), return_inverse=True)
+    if steps.size > d.size // 2:              # no repeating steps: the direct way is cheaper
+        return unit_phasor(d.reshape((-1,) + (1,) * rates.ndim) * rates)
+    out[0] = unit_phasor(d[0] * rates)
+    turns = unit_phasor(steps.reshape((-1,) + (1,) * rates.ndim) * rates)
+    for u in range(1, d.size):
+        np.multiply(out[u - 1], turns[which[u - 1]], out=out[u])
+    return out
 
 
 @lru_cache(maxsize=16)
@@ -110,14 +151,34 @@ _SERIES_TERMS = 8
 
 
 @lru_cache(maxsize=8)
-def series_matrix(order: int) -> np.ndarray:
+def series_matrix(order: int, terms: int = _SERIES_TERMS) -> np.ndarray:
     """``A[n, n + 2k] = (-1)^k / (2^k k! (2n + 2k + 1)!!)``: ``j_n(z) = sum_m A[n, m] z^m``
-    for ``n < order`` (``_SERIES_TERMS`` terms), shape ``(order, order + 2 K - 1)``."""
-    terms = _SERIES_TERMS
+    for ``n < order`` (``terms`` terms: the default for ``z <= 1``, 12 for ``z <= 2``, where
+    the first term left out is below 1e-18), shape ``(order, order + 2 terms - 1)``."""
     out = np.zeros((order, order + 2 * terms - 1))
     for n in range(order):
         value = 1.0 / np.prod(np.arange(2 * n + 1, 0, -2, dtype=float))    # 1 / (2n+1)!!
         for k in range(terms):
             out[n, n + 2 * k] = value
             value *= -1.0 / (2 * (k + 1) * (2 * n + 2 * k + 3))
+    out.flags.writeable = False
+    return out
+
+
+@lru_cache(maxsize=8)
+def legendre_end_derivatives(order: int) -> np.ndarray:
+    """``E[k, n] = P_n^(k)(1) = (n + k)! / (2^k k! (n - k)!)`` (0 for ``k > n``), shape
+    ``(order, order)``; at ``x = -1`` the entries take the sign ``(-1)^(n + k)``.
+
+    With them a panel's oscillatory integral is the finite sum of integration by parts,
+    ``int_-1^1 p(x) exp(i t x) dx = sum_k (-1)^k [p^(k)(x) exp(i t x)]_-1^1 / (i t)^(k+1)``,
+    exact for a polynomial ``p`` of degree < ``order`` (read-only).
+    """
+    from math import factorial
+
+    out = np.zeros((order, order))
+    for n in range(order):
+        for k in range(n + 1):
+            out[k, n] = factorial(n + k) / (2 ** k * factorial(k) * factorial(n - k))
+    out.flags.writeable = False
     return out

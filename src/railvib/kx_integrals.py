@@ -22,7 +22,8 @@ from typing import TYPE_CHECKING, Callable, NamedTuple, Sequence, Union
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .filon import gauss_legendre, legendre_projector, series_matrix, spherical_bessel_orders
+from .filon import (gauss_legendre, legendre_end_derivatives, legendre_projector,
+                    offset_phasors, series_matrix)
 from .interface.base import InterfaceModel
 from .validation import as_finite_array, check_nonnegative, check_positive
 
@@ -212,17 +213,27 @@ def _small_matmul(values, matrix):
     return product.reshape(rows, trailing, -1).transpose(0, 2, 1)
 
 
+#: From this ``t = h |d|`` on, a panel's oscillatory integral is the finite sum of
+#: integration by parts (round-off ``~ eps sum_k |p^(k)(+-1)| / t^(k+1)``: below 3e-14 of the
+#: panel's coefficients); below it the power series of ``j_n`` (12 terms).
+_PARTS_FROM = 2.0
+
+
 def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances: ArrayLike
                           ) -> NDArray[np.complex128]:
     """``int f(kx) exp(i kx d) dkx`` for many offsets ``d``, the oscillation integrated exactly.
 
     Filon-Gauss rule: on each panel ``kx = m + h x`` the smooth ``f`` is replaced by its
-    interpolant through the Gauss nodes, ``f ~ sum_n c_n P_n(x)`` with
+    interpolant through the Gauss nodes, ``p(x) = sum_n c_n P_n(x)`` with
     ``c_n = (2n+1)/2 sum_j w_j P_n(x_j) f_j``, and the product with ``exp(i kx d)`` is
-    integrated exactly with ``int_-1^1 P_n(x) exp(i t x) dx = 2 i^n j_n(t)``:
-    panel integral ``= 2 h exp(i m d) sum_n i^n j_n(h d) c_n``. A panel may then be long
-    compared with the period ``2 pi / d`` (axles tens of metres apart) as long as it resolves
-    ``f``; for ``d = 0`` the rule is the Gauss rule. The tails (``|kx| > kx_max``) are
+    integrated exactly: panel integral ``= h exp(i m d) int_-1^1 p(x) exp(i t x) dx`` with
+    ``t = h d``. Where ``|t| >= 2`` the integral is the finite sum of integration by parts,
+    ``sum_k (-1)^k [p^(k)(x) exp(i t x)]_-1^1 / (i t)^(k+1)`` (the derivatives at the panel
+    ends, :func:`railvib.filon.legendre_end_derivatives`); below, ``2 sum_n i^n j_n(t) c_n``
+    with the power series of ``j_n`` (:func:`railvib.filon.series_matrix`). A panel may then
+    be long compared with the period ``2 pi / d`` (axles tens of metres apart) as long as it
+    resolves ``f``; for ``d = 0`` the rule is the Gauss rule. Zero-length panels (a
+    breakpoint that fell on another) are left out. The tails (``|kx| > kx_max``) are
     integrated on their mapped nodes for ``d = 0`` and carried to ``d != 0`` with the exact
     oscillation factor of a ``kx^-4`` tail, ``3 E_4(-i kx_max d)``: a rail receptance is
     ``1 / (EI kx^4)`` there to ~``(beta / kx_max)^4``.
@@ -247,53 +258,83 @@ def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances
     trailing = f.shape[2:]
     f = f.reshape(nw, nk, -1)
     n = np.arange(order)
-    projector = legendre_projector(order)                                      # (N, Nj)
     panels = f[:, nt:nk - nt].reshape(nw, -1, order, f.shape[-1])              # (nw, np, Nj, Q)
-    coefficients = np.einsum("nj,wpjq->wpnq", projector, panels)
-    # j_n depends on |d| only; the sign of d enters through the parity of n and the phase:
-    # panel integral = 2 h exp(i m d) [G_even(|d|) + sgn(d) G_odd(|d|)] with
-    # G_even/odd = sum over even/odd n of i^n j_n(h |d|) c_n.
+    # the panels of each row that have a length, in order; shorter rows padded with
+    # zero-length panels (which contribute nothing)
+    keep = q.panel_half > 0
+    width = max(1, int(keep.sum(axis=1).max()))
+    kept = np.argsort(~keep, axis=1, kind="stable")[:, :width]
+    mid = np.take_along_axis(q.panel_mid, kept, axis=1)
+    half = np.where(np.take_along_axis(keep, kept, axis=1),
+                    np.take_along_axis(q.panel_half, kept, axis=1), 0.0)
+    panels = np.take_along_axis(panels, kept[..., None, None], axis=1)
+    coefficients = np.einsum("nj,wpjq->wpnq", legendre_projector(order), panels)
+    # the sign of d enters through the parity of n and the phase: with t = h |d| the panel
+    # integral is exp(i m |d|) G+(|d|) at +|d| and exp(-i m |d|) G-(|d|) at -|d|, where
+    # G+- = G_even +- G_odd, G_even/odd = 2 h sum over even/odd n of i^n j_n(t) c_n.
     magnitudes, which = np.unique(np.abs(d), return_inverse=True)
     negative = d < 0
-    weighted = (coefficients * (2.0 * q.panel_half)[..., None, None]
+    weighted = (coefficients * (2.0 * half)[..., None, None]
                 * (1j ** n)[:, None])                                           # (nw,np,N,Q)
     result = np.empty((nw, d.size, f.shape[-1]), dtype=complex)
-    step = max(1, int(5e5 // max(1, q.panel_half.shape[1] * magnitudes.size * order)))
+    step = max(1, int(5e5 // max(1, width * magnitudes.size * order)))
     reach = max(float(magnitudes[-1]), 1e-300)
-    # most panels are narrow (fitted to the poles): h |d| <= 1 for every offset there, where
-    # the power series of j_n turns the sum over n into a polynomial in |d| / max |d|
-    narrow = q.panel_half * reach <= 1.0                                            # (nw, np)
-    series = series_matrix(order)                                         # (N, 2K + N - 1)
-    powers = (magnitudes / reach)[:, None] ** np.arange(series.shape[1])        # (U, M)
-    for start in range(0, nw, step):     # frequency chunks bound the Bessel array's memory
+    # most panels are narrow (fitted to the poles): t <= 1 for every offset there, where the
+    # power series of j_n turns the sum over n into a polynomial in |d| / max |d|
+    narrow = half * reach <= 1.0                                                    # (nw, np)
+    series, long_series = series_matrix(order), series_matrix(order, 12)
+    powers = (magnitudes / reach)[:, None] ** np.arange(long_series.shape[1])      # (U, M)
+    # integration by parts: rows R_k = p^(k)(1), L_k = p^(k)(-1), (-1)^k R_k, (-1)^k L_k
+    ends = legendre_end_derivatives(order)                                          # (K, N)
+    sign_k, sign_n = (-1.0) ** n[:, None], (-1.0) ** n[None, :]
+    end_matrix = np.concatenate([ends, ends * sign_k * sign_n, ends * sign_k,
+                                 ends * sign_n])                                    # (4K, N)
+    with np.errstate(divide="ignore"):
+        inverse = np.where(magnitudes > 0, 1.0 / magnitudes, 0.0)
+    inverse_powers = inverse[None, :] ** (n[:, None] + 1.0)               # |d|^-(k+1), (K, U)
+
+    def by_series(weights, ratio, matrix):
+        """G_even, G_odd of panels with ``h max|d| = ratio`` from their weighted c_n."""
+        m = matrix.shape[1]
+        scale = np.ones((ratio.size, m))                              # (h max|d|)^m, m >= 0
+        scale[:, 1:] = np.cumprod(np.repeat(ratio[:, None], m - 1, axis=1), axis=1)
+        beta = _small_matmul(weights, matrix) * scale[..., None]              # (r, M, Q)
+        return [_small_matmul(beta[:, parity::2], powers[:, parity:m:2].T)
+                for parity in (0, 1)]
+
+    for start in range(0, nw, step):     # frequency chunks bound the memory
         rows = slice(start, start + step)
         chunk, where = weighted[rows], narrow[rows]
-        parts = [np.empty(chunk.shape[:2] + (magnitudes.size, chunk.shape[-1]), complex)
-                 for _ in range(2)]
+        plus_part, minus_part = (np.empty(chunk.shape[:2] + (magnitudes.size, chunk.shape[-1]),
+                                          complex) for _ in range(2))
         if np.any(where):
-            ratio = q.panel_half[rows][where] * reach
-            scale = np.ones((ratio.size, series.shape[1]))            # (h max|d|)^m, m >= 0
-            scale[:, 1:] = np.cumprod(np.repeat(ratio[:, None], series.shape[1] - 1, axis=1),
-                                      axis=1)
-            beta = _small_matmul(chunk[where], series) * scale[..., None]      # (r, M, Q)
-            for parity in (0, 1):
-                parts[parity][where] = _small_matmul(beta[:, parity::2],
-                                                     powers[:, parity::2].T)
+            even, odd = by_series(chunk[where], half[rows][where] * reach, series)
+            plus_part[where], minus_part[where] = even + odd, even - odd
         wide = ~where
         if np.any(wide):
-            bessel = spherical_bessel_orders(order, q.panel_half[rows][wide][:, None]
-                                              * magnitudes)                 # (r, U, N)
-            # sum over n order by order: a real j_n times a complex c_n (an einsum would
-            # cast the Bessel array to complex and loop without BLAS)
-            coefficients_wide = chunk[wide]                                    # (r, N, Q)
-            sums = [0.0, 0.0]
-            for m in range(order):
-                sums[m % 2] = sums[m % 2] + bessel[..., m, None] * coefficients_wide[:, None, m]
-            parts[0][wide], parts[1][wide] = sums
-        # +|d| and -|d| share the phase up to conjugation: exp(i m |d|) once per magnitude
-        phase = np.exp(1j * q.panel_mid[rows, :, None] * magnitudes)              # (c,np,U)
-        plus = np.einsum("wpu,wpuq->wuq", phase, parts[0] + parts[1])
-        minus = np.einsum("wpu,wpuq->wuq", np.conj(phase), parts[0] - parts[1])
+            h = half[rows][wide]                                                    # (r,)
+            r, parts = h.size, end_matrix.shape[0] // order
+            derivatives = _small_matmul(coefficients[rows][wide], end_matrix.T)  # (r, 4K, Q)
+            # h (i h)^-(k+1) = (-i)^(k+1) h^-k
+            factor = (-1j) ** (n + 1) * h[:, None] ** (-n.astype(float))           # (r, K)
+            scaled = derivatives.reshape(r, parts, order, -1) * factor[:, None, :, None]
+            sums = _small_matmul(scaled.reshape(r * parts, order, -1), inverse_powers)
+            right, left, right_alt, left_alt = np.moveaxis(
+                sums.reshape(r, parts, magnitudes.size, -1), 1, 0)              # (r, U, Q)
+            t = h[:, None] * magnitudes                                             # (r, U)
+            turn = offset_phasors(h, magnitudes).T[..., None]
+            back = np.conj(turn)
+            plus_wide = turn * right_alt - back * left_alt
+            minus_wide = turn * left - back * right
+            small = t < _PARTS_FROM
+            if np.any(small):
+                even, odd = by_series(chunk[wide], h * reach, long_series)
+                plus_wide = np.where(small[..., None], even + odd, plus_wide)
+                minus_wide = np.where(small[..., None], even - odd, minus_wide)
+            plus_part[wide], minus_part[wide] = plus_wide, minus_wide
+        phase = offset_phasors(mid[rows], magnitudes)                              # (U,c,np)
+        plus = np.einsum("uwp,wpuq->wuq", phase, plus_part)
+        minus = np.einsum("uwp,wpuq->wuq", np.conj(phase), minus_part)
         result[rows] = np.where(negative[None, :, None], minus[:, which], plus[:, which])
     # Tails: ~ kx^-4 beyond kx_max (beam bending dominates the rail receptance there), so
     # int_K^inf f exp(+-i k d) dk = T0 * 3 E_4(-+i K d), T0 = int_K^inf f dk from the mapped
@@ -496,7 +537,9 @@ def _sample_rail(track, function, centres, omega, speed, body_ground, q: KxQuadr
         ground_own[:, 1:nt] = ground_own[:, :1]
         ground_own[:, nk - nt + 1:] = ground_own[:, nk - nt:nk - nt + 1]
     ground_own = ground_own.ravel()
-    wanted = np.unique(ground_own[evaluate])
+    marked = np.zeros(own.size, dtype=bool)
+    marked[ground_own[evaluate]] = True
+    wanted = np.flatnonzero(marked)
     where = np.empty(own.size, dtype=int)
     where[wanted] = np.arange(wanted.size)
     kx_nodes, w_nodes = q.nodes.ravel()[evaluate], w_hat.ravel()[evaluate]

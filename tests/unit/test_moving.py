@@ -397,3 +397,38 @@ def test_each_point_of_the_two_pass_rule_is_evaluated_once_and_as_on_its_own(sep
     assert 0.2 < np.mean(earlier >= 0) < 1
     del asked[-1]                       # the call that made ``first``
     assert sum(asked) < 0.8 * rule.nodes.size + first.nodes.size
+
+
+def test_filon_rule_is_exact_for_a_polynomial_on_every_kind_of_panel():
+    """Node values of one quintic ``g`` (zero on the tails): the Filon rule returns
+    ``int_-K^K g(k) exp(i k d) dk`` to round-off, whichever way a (panel, offset) pair is
+    integrated: the power series of ``j_n`` (narrow panels, ``h |d| <= 1``; wide panels below
+    ``h |d| = 2``) or integration by parts (``h |d| >= 2``). Reference: QUADPACK's QAWO."""
+    from scipy.integrate import quad
+
+    from railvib.kx_integrals import _PARTS_FROM
+
+    kmax = 60.0
+    q = kx_quadrature([10.0], 5.0, [[0.7, -2.0, 3.0, 3.0001, 10.0, -10.0, np.nan]], kx_max=kmax)
+    d = np.array([0.0, 0.05, -0.4, 2.7, -19.0, 40.0])
+    t = q.panel_half[0][:, None] * np.abs(d[d != 0])
+    narrow = q.panel_half[0] * np.abs(d).max() <= 1.0
+    assert narrow.any() and (~narrow).any() and (q.panel_half == 0).any()
+    assert np.any(~narrow[:, None] & (t < _PARTS_FROM)) and np.any(t >= _PARTS_FROM)
+    coefficients = [0.3, -1.1, 0.7, 2.0, -0.4, 0.9]
+
+    def g(k):
+        return np.polynomial.polynomial.polyval(k / kmax, coefficients)
+
+    inside = np.abs(q.nodes) <= kmax
+    values = np.where(inside, g(q.nodes), 0.0)[..., None] * (1 - 0.5j)
+    got = oscillatory_integrals(q, values, d)[0, :, 0]
+    expected = []
+    for offset in d:
+        options = dict(limit=400) if offset == 0 else dict(weight="cos", wvar=offset,
+                                                            limit=400)
+        real = quad(g, -kmax, kmax, **options)[0]
+        imag = 0.0 if offset == 0 else quad(g, -kmax, kmax, weight="sin", wvar=offset,
+                                            limit=400)[0]
+        expected.append((real + 1j * imag) * (1 - 0.5j))
+    np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12 * abs(expected[0]))
