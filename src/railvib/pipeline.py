@@ -45,8 +45,10 @@ __all__ = ["PASSBY_RAIL_RULE", "PassbyPipeline", "TabulatedGround"]
 #: of the point receptance on the nominal soft-ground case and 1e-5 on the membrane test
 #: ground (16 axles, 1-280 Hz): far below the 1e-4 that would move a contact force by 1e-3 dB
 #: (tests/unit/test_system_passby_rule.py), at 1.8 times less work. Coarser rules (4 x 6)
-#: miss that budget on the membrane ground's sharper cut-on.
-PASSBY_RAIL_RULE = {"panels": 6, "nodes": 6}
+#: miss that budget on the membrane ground's sharper cut-on. The frequencies are solved 32 at
+#: a time (the numbers do not depend on it; 10 % less time than 16 at a time, measured on a
+#: nominal new speed, from the per-call overheads of the rule and the table lookups).
+PASSBY_RAIL_RULE = {"panels": 6, "nodes": 6, "chunk": 32}
 
 #: Pass-by methods: the speed-independent tables where the ground has a table, the direct
 #: path (reference), or the first where possible.
@@ -380,9 +382,10 @@ def _blockwise_rail_receptance(track, ground, omega, speed, positions, body_grou
     from . import interaction
     from .parallel import ordered_map, worker_count
 
-    # a few blocks per worker balance the load; each block is a whole number of the kernel's
-    # chunks of 16 frequencies
-    blocks = max(1, min(4 * worker_count(), int(np.ceil(omega.size / 16))))
+    # a few blocks per worker balance the load; each block is at least one of the kernel's
+    # chunks of frequencies
+    chunk = PASSBY_RAIL_RULE["chunk"]
+    blocks = max(1, min(4 * worker_count(), int(np.ceil(omega.size / chunk))))
     edges = np.linspace(0, omega.size, blocks + 1).round().astype(int)
 
     def block(i):

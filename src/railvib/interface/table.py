@@ -164,10 +164,12 @@ class TableGrid:
         x_b = np.arcsinh(self.slowness_mid / self.slowness_low)
         x_c = np.arcsinh(self.slowness_high / self.slowness_low)
         d_s, d_m, d_p = 1 / self.static_step, 1 / self.branch_step, 1 / self.pole_step
+        # both boxes end at x_c: its softplus once (the hot path of every table lookup)
+        ramp = {edge: _softplus((x - edge) / _BLEND) for edge in (x_a, x_b, x_c)}
 
         def box(lo, hi):
-            return _BLEND * (_softplus((x - lo) / _BLEND) - _softplus((x - hi) / _BLEND)
-                             - _softplus(-lo / _BLEND) + _softplus(-hi / _BLEND))
+            return _BLEND * (ramp[lo] - ramp[hi] - _softplus(-lo / _BLEND)
+                             + _softplus(-hi / _BLEND))
 
         return d_s * x + (d_m - d_s) * box(x_a, x_c) + (d_p - d_m) * box(x_b, x_c)
 
