@@ -337,6 +337,22 @@ def test_a_failing_group_stops_a_pooled_sweep_with_its_error(membrane_base, monk
         railvib.sweep(membrane_base, {"track.pad_stiffness": [5e8, 1e9]}, workers=2)
 
 
+def test_a_pooled_group_runs_with_one_blas_thread(membrane_base, monkeypatch):
+    """The sweep's processes are the parallelism: BLAS threads on top of them only fight for
+    the cores (a warm five-speed sweep took 20 times longer with OpenBLAS's default)."""
+    from threadpoolctl import threadpool_info
+
+    def reporting_group(task, options):
+        threads = sorted({pool["num_threads"] for pool in threadpool_info()
+                          if pool["user_api"] == "blas"})
+        raise ValueError(f"BLAS threads in the sweep process: {threads}")
+        yield
+
+    monkeypatch.setattr(run, "run_group", reporting_group)
+    with pytest.raises(ValueError, match=r"BLAS threads in the sweep process: \[1\]"):
+        railvib.sweep(membrane_base, {"track.pad_stiffness": [5e8, 1e9]}, workers=2)
+
+
 def test_the_store_compares_the_physics_sources_not_the_sweeps_own(package_copy):
     """Editing the sweep's own modules keeps stored points valid; editing a model does not
     (on a copy of the package, as tests/unit/test_cache.py checks the cache's fingerprint)."""

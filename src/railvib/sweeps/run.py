@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from typing import Callable, Iterable, Iterator, Sequence
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from ..cache import default_cache
 from ..parallel import worker_count
@@ -149,8 +150,12 @@ def _in_process(tasks: Sequence[GroupTask], options: dict, workers: int) -> Iter
 
 def _pool_worker(tasks, results, options: dict, inner_workers: int) -> None:
     """A pool process: groups from ``tasks`` until ``None``; messages to ``results``."""
-    # the pool's processes are the parallelism now; each point uses what is left
+    # the pool's processes are the parallelism now; each point uses what is left, and BLAS
+    # one thread: threads on top of the processes only fight for the same cores (measured,
+    # two sweep processes on 2 cores with OpenBLAS's two threads each: a warm five-speed
+    # sweep 19.6 s instead of 0.9 s, its points 6-10 s instead of 0.1-0.4 s)
     os.environ["RAILVIB_WORKERS"] = str(inner_workers)
+    threadpool_limits(limits=1, user_api="blas")
     while (item := tasks.get()) is not None:
         number, task = item
         try:
