@@ -268,7 +268,7 @@ def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances
     half = np.where(np.take_along_axis(keep, kept, axis=1),
                     np.take_along_axis(q.panel_half, kept, axis=1), 0.0)
     panels = np.take_along_axis(panels, kept[..., None, None], axis=1)
-    coefficients = np.einsum("nj,wpjq->wpnq", legendre_projector(order), panels)
+    coefficients = np.matmul(legendre_projector(order), panels)   # (nw, np, N, Q); BLAS
     # the sign of d enters through the parity of n and the phase: with t = h |d| the panel
     # integral is exp(i m |d|) G+(|d|) at +|d| and exp(-i m |d|) G-(|d|) at -|d|, where
     # G+- = G_even +- G_odd, G_even/odd = 2 h sum over even/odd n of i^n j_n(t) c_n.
@@ -333,8 +333,13 @@ def oscillatory_integrals(quadrature: KxQuadrature, values: ArrayLike, distances
                 minus_wide = np.where(small[..., None], even - odd, minus_wide)
             plus_part[wide], minus_part[wide] = plus_wide, minus_wide
         phase = offset_phasors(mid[rows], magnitudes)                              # (U,c,np)
-        plus = np.einsum("uwp,wpuq->wuq", phase, plus_part)
-        minus = np.einsum("uwp,wpuq->wuq", np.conj(phase), minus_part)
+        if plus_part.shape[-1] > 1:        # the layout of the parts: 4x faster for 2 rails
+            phase = np.ascontiguousarray(np.moveaxis(phase, 0, -1))
+            plus = np.einsum("wpu,wpuq->wuq", phase, plus_part)
+            minus = np.einsum("wpu,wpuq->wuq", np.conj(phase), minus_part)
+        else:
+            plus = np.einsum("uwp,wpuq->wuq", phase, plus_part)
+            minus = np.einsum("uwp,wpuq->wuq", np.conj(phase), minus_part)
         result[rows] = np.where(negative[None, :, None], minus[:, which], plus[:, which])
     # Tails: ~ kx^-4 beyond kx_max (beam bending dominates the rail receptance there), so
     # int_K^inf f exp(+-i k d) dk = T0 * 3 E_4(-+i K d), T0 = int_K^inf f dk from the mapped
