@@ -6,7 +6,9 @@ point builds the ground's tables, the others only what depends on their speed. R
 ``extra_info``: the points, the groups, each point's time (``point_seconds``, fastest first),
 ``first_point_s`` (the cold point, tables included) and ``new_speed_mean_s`` (the mean of the
 others), and their ratio ``new_speed_over_cold`` (measured in the same run, so comparable
-across machines; issue 9 aims at <= 0.1, today ~0.8). ``speeds-warm``: the same sweep again in
+across machines; 0.10-0.15 at 089cdde: the pooled points run two at a time with one worker
+each, so this is not the new-speed ratio of one system, ``bench_passby.py``'s
+``test_passby_new_speed``, 0.08-0.09). ``speeds-warm``: the same sweep again in
 the cache folder of the first (what a rerun with another output folder costs).
 
 Run with ``python -m pytest benchmarks/bench_sweep.py --benchmark-autosave``; with
