@@ -7,7 +7,8 @@ holds the machinery of those integrals, shared by every result of :mod:`railvib.
 * :class:`KxQuadrature` and :func:`kx_quadrature`: composite Gauss-Legendre rules over the
   whole real line, with mapped tails;
 * :func:`oscillatory_integrals`: ``int f(kx) exp(i kx d) dkx`` for many offsets ``d`` with the
-  oscillation integrated exactly (Filon-Gauss; spherical Bessel functions and ``E_4``);
+  oscillation integrated exactly (Filon-Gauss: the power series of ``j_n`` or integration
+  by parts on each panel, ``E_4`` on the tails);
 * the breakpoints of a rule (:func:`doppler_breakpoints` of the ground's wave speeds, the
   track's characteristic wavenumbers, the located poles) and :func:`moving_quadrature`, the
   two-pass rule of a track on a ground; :func:`moving_frame_extent`, the ``(kx, w_hat)`` box
