@@ -32,8 +32,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .interface.base import InterfaceModel
-from .kx_integrals import (MAX_PEAKS, Ground, KxQuadrature, StripFlexibility,  # noqa: F401 (re-exported)
-                           _exponential_integral_4, _frequencies, _ground_nodes,
+from .kx_integrals import (MAX_PEAKS, Ground, KxQuadrature,  # noqa: F401 (re-exported)
+                           StripFlexibility, _exponential_integral_4, _frequencies, _ground_nodes,
                            _line_evaluator, _strip_callable, _two_pass,
                            doppler_breakpoints, ground_wave_speeds, kx_quadrature,
                            moving_frame_extent, moving_quadrature, oscillatory_integrals)

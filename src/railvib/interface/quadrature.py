@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import special
 
-from ..filon import gauss_legendre, legendre_projector, spherical_bessel_orders
+from ..filon import gauss_legendre, legendre_projector, spherical_bessel_orders, unit_phasor
 from ..validation import check_integer, check_positive
 
 if TYPE_CHECKING:
@@ -280,11 +280,11 @@ def _filon_panel_weights(grid, panels, a, b):
     # j_n(h c) = sign(c)^n j_n(h |c|)
     bessel = spherical_bessel_orders(order, half[:, None] * np.abs(c))          # (np, 2nsep, N)
     bessel = bessel * np.where(c < 0, -1.0, 1.0)[None, :, None] ** n
-    moments = np.imag(np.exp(1j * mid[:, None] * c)[..., None] * 2.0 * (1j ** n) * bessel)
+    moments = np.imag(unit_phasor(mid[:, None] * c)[..., None] * 2.0 * (1j ** n) * bessel)
     moments = moments[:, :b.size] + moments[:, b.size:]                          # (np, nsep, N)
     nodes = grid.nodes.reshape(-1, order)[panels]                                # (np, Nj)
-    return (np.einsum("psn,nj->pjs", moments, legendre_projector(order)) * (half / (2.0 * a))[:, None, None]
-            / nodes[..., None])
+    weights = np.einsum("psn,nj->pjs", moments, legendre_projector(order))
+    return weights * (half / (2.0 * a))[:, None, None] / nodes[..., None]
 
 
 def _k0_integrals(c, q, cubic=False):
